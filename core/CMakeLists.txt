@@ -1,0 +1,9 @@
+add_library(jointly_core
+  src/agents.cpp
+  src/controller.cpp
+  src/episode.cpp
+  src/hold.cpp
+  src/model.cpp
+  src/support.cpp)
+target_include_directories(jointly_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(jointly_core PUBLIC Eigen3::Eigen)

@@ -1,0 +1,77 @@
+// The joint agents (paper, section 3) and the messages they exchange.
+//
+// One agent per actuated joint. In a cycle:
+//  1. forward sweep, root to leaves: agent i is handed 0T_{i-1} (its parent body's world frame),
+//     computes its own transform from its own q_i, and hands 0T_i to its children;
+//  2. backward sweep, leaves to root: agent i hands its parent what lies beyond it, expressed in
+//     the parent's frame: the hand point (if the hand is in its subtree), and the mass and first
+//     mass moment of its subtree. This is i-1T_n of the paper, plus what the COM objective needs;
+//  3. the root turns the totals into the shared values (hand and COM positions, gamma), which are
+//     propagated to every agent like the target itself (section 3.1);
+//  4. each agent computes dP/dq_i by eq. 3 from its own frame and its subtree only, and its step
+//     by eq. 1, 2 and 4. No agent reads another agent's q or a Jacobian.
+#pragma once
+
+#include <jointly/core/model.hpp>
+#include <jointly/core/support.hpp>
+
+#include <Eigen/Core>
+#include <vector>
+
+namespace jointly {
+
+// What an agent's subtree amounts to, in that agent's body frame; the message to its parent is the
+// same thing expressed in the parent's frame.
+struct Subtree {
+  bool has_hand = false;
+  Vec3 hand = Vec3::Zero();
+  double mass = 0;
+  Vec3 first_moment = Vec3::Zero();  // sum of m_k c_k
+
+  Subtree seen_from_parent(const Frame& parent_from_body) const;
+  void add(const Subtree& child);
+};
+
+// Propagated to every agent once the backward sweep has reached the root.
+struct SharedState {
+  Vec3 target = Vec3::Zero();
+  Vec3 hand = Vec3::Zero();   // world
+  Vec3 com = Vec3::Zero();    // world
+  double total_mass = 0;
+  double target_distance = 0;  // eps_target
+  double com_distance = 0;     // eps_COM, from the floor projection of the COM to the support centre
+  Vec2 support_centre = Vec2::Zero();
+  SupportGeometry support;     // D1, D2 and gamma
+  bool balance = false;        // whether there is a support polygon to stay in
+};
+
+struct AgentData {
+  std::vector<Subtree> subtree;  // subtree[i]: what agent i knows of the bodies beyond its joint
+  Subtree root;
+  SharedState shared;
+  Eigen::VectorXd grad_target;   // d eps_target / d q_i
+  Eigen::VectorXd grad_com;      // d eps_COM / d q_i
+  Eigen::VectorXd step;          // Delta q_i of this cycle
+};
+
+AgentData make_agent_data(const Model& model);
+
+// Step 2: leaves to root. Needs the frames of a forward sweep (forward_kinematics).
+void backward_sweep(const Model& model, const Data& data, const BodyPoint& hand, AgentData& agents);
+
+// Step 3: the root's totals become the shared state.
+void share(const Model& model, const SupportPolygon& support, const Vec3& target, AgentData& agents);
+
+// Step 4, gradient part: eq. 2 and 3 for both objectives, each agent on its own.
+void agent_gradients(const Model& model, const Data& data, AgentData& agents);
+
+// The three steps above, on frames that are current: gradients of both objectives for every agent.
+void agents_sense(const Model& model, const Data& data, const BodyPoint& hand,
+                  const SupportPolygon& support, const Vec3& target, AgentData& agents);
+
+// The true objectives from a forward-kinematics state (the oracles the agents' gradients are
+// checked against).
+double target_distance(const Model& model, const Data& data, const BodyPoint& hand, const Vec3& target);
+double com_distance(const Model& model, const Data& data, const SupportPolygon& support);
+
+}  // namespace jointly

@@ -1,0 +1,49 @@
+// The episode runner: cycle from a start posture until the hand is at the target, the robot
+// falls, the agents stall, or the cycle limit is hit.
+#pragma once
+
+#include <jointly/core/controller.hpp>
+
+#include <Eigen/Core>
+#include <string_view>
+#include <vector>
+
+namespace jointly {
+
+enum class Outcome { reached, fell, stalled, cycle_limit };
+
+std::string_view outcome_name(Outcome outcome);
+
+struct EpisodeOptions {
+  int max_cycles = 4000;
+  double tolerance = 0.01;       // m: reached when eps_target is below it
+  int stall_cycles = 200;        // stalled when eps_target improved by less than
+  double stall_progress = 1e-3;  // this many metres over the last stall_cycles cycles
+  bool record = false;           // keep the per-cycle trace
+};
+
+// The state at the start of a cycle, before the agents step.
+struct CycleRecord {
+  Eigen::VectorXd q;
+  Vec3 hand;
+  Vec3 com;
+  double gamma = 1;
+  double target_distance = 0;
+  double com_distance = 0;
+  double support_margin = 0;  // D1
+};
+
+struct Episode {
+  Outcome outcome = Outcome::cycle_limit;
+  int cycles = 0;                 // steps taken
+  double final_distance = 0;      // m
+  double max_foot_slip = 0;       // m, largest distance of a held foot from where it stood
+  double max_foot_tilt = 0;       // rad, the same for its orientation
+  double min_support_margin = 0;  // m, smallest D1 seen (0 without a support polygon)
+  std::vector<CycleRecord> trace;
+};
+
+Episode run_episode(const Model& model, const Controller& controller, const Eigen::VectorXd& q0,
+                    const Vec3& target, const EpisodeOptions& options = {});
+
+}  // namespace jointly

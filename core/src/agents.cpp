@@ -1,0 +1,105 @@
+#include <jointly/core/agents.hpp>
+
+namespace jointly {
+namespace {
+
+// Below this, a distance is treated as zero: the gradient of a distance is undefined at its
+// minimum, and the agent has nothing left to do.
+constexpr double kZeroDistance = 1e-12;
+
+Subtree own_body(const BodyMass& body, bool has_hand, const Vec3& hand_point) {
+  return {has_hand, has_hand ? hand_point : Vec3::Zero(), body.mass, body.mass * body.com};
+}
+
+}  // namespace
+
+Subtree Subtree::seen_from_parent(const Frame& parent_from_body) const {
+  return {has_hand, has_hand ? parent_from_body.act(hand) : Vec3::Zero(), mass,
+          parent_from_body.rotation * first_moment + mass * parent_from_body.translation};
+}
+
+void Subtree::add(const Subtree& child) {
+  if (child.has_hand) {
+    has_hand = true;
+    hand = child.hand;
+  }
+  mass += child.mass;
+  first_moment += child.first_moment;
+}
+
+AgentData make_agent_data(const Model& model) {
+  const int n = model.size();
+  AgentData a;
+  a.subtree.resize(n);
+  a.grad_target = Eigen::VectorXd::Zero(n);
+  a.grad_com = Eigen::VectorXd::Zero(n);
+  a.step = Eigen::VectorXd::Zero(n);
+  return a;
+}
+
+void backward_sweep(const Model& model, const Data& data, const BodyPoint& hand, AgentData& agents) {
+  const int n = model.size();
+  for (int i = 0; i < n; ++i) agents.subtree[i] = own_body(model.bodies[i], hand.body == i, hand.point);
+  agents.root = own_body(model.root_body, hand.body < 0, hand.point);
+  // Children come after their parent, so walking backwards hands every message over complete.
+  for (int i = n - 1; i >= 0; --i) {
+    const Subtree message = agents.subtree[i].seen_from_parent(data.parent_from_body[i]);
+    const int parent = model.joints[i].parent;
+    (parent >= 0 ? agents.subtree[parent] : agents.root).add(message);
+  }
+}
+
+void share(const Model& model, const SupportPolygon& support, const Vec3& target, AgentData& agents) {
+  SharedState& s = agents.shared;
+  const Subtree& all = agents.root;
+  s.target = target;
+  s.hand = model.world_from_root.act(all.hand);
+  s.total_mass = all.mass;
+  s.com = model.world_from_root.act(all.first_moment / all.mass);
+  s.target_distance = (s.hand - target).norm();
+  s.balance = !support.empty();
+  if (!s.balance) return;
+  s.support_centre = support.centre;
+  s.com_distance = (s.com.head<2>() - support.centre).norm();
+  s.support = support_geometry(support, s.com.head<2>());
+}
+
+void agent_gradients(const Model& model, const Data& data, AgentData& agents) {
+  const SharedState& s = agents.shared;
+  for (int i = 0; i < model.size(); ++i) {
+    const JointModel& joint = model.joints[i];
+    const Subtree& sub = agents.subtree[i];
+    const Mat3& r = data.world_from_body[i].rotation;
+    // Eq. 3: only i-1T_i depends on q_i. Its derivative applied to a point p of the subtree is
+    // a x p for a revolute joint and a for a prismatic one, in the body frame.
+    const bool revolute = joint.type == JointType::revolute;
+    const Vec3 d_hand = !sub.has_hand ? Vec3::Zero()
+                        : revolute    ? Vec3(r * joint.axis.cross(sub.hand))
+                                      : Vec3(r * joint.axis);
+    const Vec3 d_moment = revolute ? Vec3(r * joint.axis.cross(sub.first_moment))
+                                   : Vec3(r * joint.axis * sub.mass);
+    agents.grad_target[i] =
+        s.target_distance > kZeroDistance ? (s.hand - s.target).dot(d_hand) / s.target_distance : 0.0;
+    const Vec2 com_offset = s.com.head<2>() - s.support_centre;
+    agents.grad_com[i] = s.balance && s.com_distance > kZeroDistance
+                             ? com_offset.dot(d_moment.head<2>() / s.total_mass) / s.com_distance
+                             : 0.0;
+  }
+}
+
+void agents_sense(const Model& model, const Data& data, const BodyPoint& hand,
+                  const SupportPolygon& support, const Vec3& target, AgentData& agents) {
+  backward_sweep(model, data, hand, agents);
+  share(model, support, target, agents);
+  agent_gradients(model, data, agents);
+}
+
+double target_distance(const Model& model, const Data& data, const BodyPoint& hand, const Vec3& target) {
+  return (world_point(model, data, hand) - target).norm();
+}
+
+double com_distance(const Model& model, const Data& data, const SupportPolygon& support) {
+  return (center_of_mass(model, data).head<2>() - support.centre).norm();
+}
+
+}  // namespace jointly

@@ -1,0 +1,107 @@
+#include <jointly/core/controller.hpp>
+#include <jointly/core/hold.hpp>
+
+#include <algorithm>
+#include <stdexcept>
+
+namespace jointly {
+
+Gains uniform_gains(const Model& model, double alpha_target, double alpha_com) {
+  return {Eigen::VectorXd::Constant(model.size(), alpha_target),
+          Eigen::VectorXd::Constant(model.size(), alpha_com)};
+}
+
+Controller make_controller(const Model& model, BodyPoint hand, SupportPolygon support,
+                           std::vector<FootHold> holds, Gains gains, double period) {
+  const auto n = static_cast<Eigen::Index>(model.size());
+  if (gains.alpha_target.size() != n || gains.alpha_com.size() != n)
+    throw std::invalid_argument("gains do not match the model's joints");
+  Controller c;
+  c.hand = hand;
+  c.support = std::move(support);
+  c.holds = std::move(holds);
+  c.gains = std::move(gains);
+  c.locked.assign(model.size(), 0);
+  c.held.assign(model.size(), 0);
+  for (const FootHold& h : c.holds)
+    for (int j : h.leg) c.held[j] = 1;
+  c.period = period;
+  return c;
+}
+
+CycleState make_cycle_state(const Model& model, const Eigen::VectorXd& q) {
+  CycleState s{make_data(model), make_agent_data(model), q, q, q};
+  set_configuration(model, s.kinematics, q);
+  forward_kinematics(model, s.kinematics);
+  return s;
+}
+
+void sense(const Model& model, const Controller& controller, const Vec3& target, CycleState& state) {
+  agents_sense(model, state.kinematics, controller.hand, controller.support, target, state.agents);
+}
+
+namespace {
+
+// Eq. 4 for one agent, within its speed and position limits.
+double agent_step(const JointModel& joint, double q, double gamma, double alpha_target, double alpha_com,
+                  double grad_target, double grad_com, double period) {
+  const double wanted = -gamma * alpha_target * grad_target - (1 - gamma) * alpha_com * grad_com;
+  const double reach = joint.max_speed * period;
+  return std::clamp(q + std::clamp(wanted, -reach, reach), joint.lower, joint.upper) - q;
+}
+
+void save(CycleState& s) {
+  s.saved_q = s.kinematics.q;
+  s.saved_cos = s.kinematics.cos_q;
+  s.saved_sin = s.kinematics.sin_q;
+}
+
+void restore(CycleState& s) {
+  s.kinematics.q = s.saved_q;
+  s.kinematics.cos_q = s.saved_cos;
+  s.kinematics.sin_q = s.saved_sin;
+}
+
+bool legs_follow(const Model& model, const Controller& controller, CycleState& s) {
+  for (const FootHold& hold : controller.holds)
+    if (!restore_hold(model, s.kinematics, hold, s.saved_q, controller.period)) return false;
+  return true;
+}
+
+}  // namespace
+
+void step(const Model& model, const Controller& controller, CycleState& state) {
+  AgentData& a = state.agents;
+  const double gamma = a.shared.balance ? a.shared.support.gamma : 1.0;
+  for (int i = 0; i < model.size(); ++i) {
+    const bool free = !controller.locked[i] && !controller.held[i];
+    a.step[i] = free ? agent_step(model.joints[i], state.kinematics.q[i], gamma,
+                                  controller.gains.alpha_target[i], controller.gains.alpha_com[i],
+                                  a.grad_target[i], a.grad_com[i], controller.period)
+                     : 0.0;
+  }
+  save(state);
+  state.blocked = false;
+  for (state.backtracks = 0; state.backtracks < 4; ++state.backtracks) {
+    for (int i = 0; i < model.size(); ++i)
+      if (a.step[i] != 0) move_joint(model, state.kinematics, i, a.step[i]);
+    forward_kinematics(model, state.kinematics);
+    if (legs_follow(model, controller, state)) break;
+    restore(state);
+    a.step *= 0.5;
+  }
+  if (state.backtracks == 4) {
+    state.blocked = true;
+    a.step.setZero();
+    forward_kinematics(model, state.kinematics);
+  }
+  // What every joint actually did this cycle, the legs' closure included.
+  a.step = state.kinematics.q - state.saved_q;
+}
+
+void control_cycle(const Model& model, const Controller& controller, const Vec3& target, CycleState& state) {
+  sense(model, controller, target, state);
+  step(model, controller, state);
+}
+
+}  // namespace jointly

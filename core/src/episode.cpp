@@ -1,0 +1,75 @@
+#include <jointly/core/episode.hpp>
+#include <jointly/core/hold.hpp>
+
+#include <algorithm>
+#include <limits>
+
+namespace jointly {
+
+std::string_view outcome_name(Outcome outcome) {
+  switch (outcome) {
+    case Outcome::reached: return "reached";
+    case Outcome::fell: return "fell";
+    case Outcome::stalled: return "stalled";
+    case Outcome::cycle_limit: return "cycle_limit";
+  }
+  return "unknown";
+}
+
+namespace {
+
+CycleRecord record_of(const CycleState& s) {
+  const SharedState& sh = s.agents.shared;
+  return {s.kinematics.q, sh.hand, sh.com, sh.balance ? sh.support.gamma : 1.0, sh.target_distance,
+          sh.com_distance, sh.support.edge_distance};
+}
+
+void track_feet(const Model& model, const Controller& controller, const Data& data, Episode& e) {
+  for (const FootHold& hold : controller.holds) {
+    const HoldError err = hold_error(model, data, hold);
+    e.max_foot_slip = std::max(e.max_foot_slip, err.position);
+    e.max_foot_tilt = std::max(e.max_foot_tilt, err.rotation);
+  }
+}
+
+}  // namespace
+
+Episode run_episode(const Model& model, const Controller& controller, const Eigen::VectorXd& q0,
+                    const Vec3& target, const EpisodeOptions& options) {
+  Episode e;
+  CycleState state = make_cycle_state(model, q0);
+  const SharedState& shared = state.agents.shared;
+  e.min_support_margin = std::numeric_limits<double>::infinity();
+  double distance_at_checkpoint = std::numeric_limits<double>::infinity();
+  for (e.cycles = 0;; ++e.cycles) {
+    sense(model, controller, target, state);
+    if (options.record) e.trace.push_back(record_of(state));
+    track_feet(model, controller, state.kinematics, e);
+    if (shared.balance) e.min_support_margin = std::min(e.min_support_margin, shared.support.edge_distance);
+    e.final_distance = shared.target_distance;
+    if (shared.balance && shared.support.edge_distance < 0) {
+      e.outcome = Outcome::fell;
+      break;
+    }
+    if (shared.target_distance < options.tolerance) {
+      e.outcome = Outcome::reached;
+      break;
+    }
+    if (e.cycles >= options.max_cycles) {
+      e.outcome = Outcome::cycle_limit;
+      break;
+    }
+    if (e.cycles % options.stall_cycles == 0) {
+      if (distance_at_checkpoint - shared.target_distance < options.stall_progress && e.cycles > 0) {
+        e.outcome = Outcome::stalled;
+        break;
+      }
+      distance_at_checkpoint = shared.target_distance;
+    }
+    step(model, controller, state);
+  }
+  if (!shared.balance) e.min_support_margin = 0;
+  return e;
+}
+
+}  // namespace jointly

@@ -1,0 +1,80 @@
+#include <jointly/core/hold.hpp>
+
+#include <Eigen/Cholesky>
+#include <Eigen/Geometry>
+#include <cmath>
+
+namespace jointly {
+namespace {
+
+constexpr int kMaxLegJoints = 12;
+using Twist = Eigen::Matrix<double, 6, 1>;
+using LegJacobian = Eigen::Matrix<double, 6, Eigen::Dynamic, Eigen::ColMajor, 6, kMaxLegJoints>;
+using LegStep = Eigen::Matrix<double, Eigen::Dynamic, 1, Eigen::ColMajor, kMaxLegJoints, 1>;
+
+constexpr int kMaxIterations = 8;
+constexpr double kPositionTolerance = 1e-10;  // m
+constexpr double kRotationTolerance = 1e-10;  // rad
+constexpr double kDamping = 1e-12;            // keeps the solve defined at a straight knee
+
+// Error of the foot, in the world frame: translation, then rotation vector.
+Twist foot_twist(const Model& model, const Data& data, const FootHold& hold) {
+  const Frame foot = world_frame(model, data, hold.body) * hold.sole_offset;
+  const Eigen::AngleAxisd r(hold.world_pose.rotation * foot.rotation.transpose());
+  Twist e;
+  e << hold.world_pose.translation - foot.translation, r.angle() * r.axis();
+  return e;
+}
+
+LegJacobian leg_jacobian(const Model& model, const Data& data, const FootHold& hold) {
+  const Vec3 foot = (world_frame(model, data, hold.body) * hold.sole_offset).translation;
+  LegJacobian jac(6, static_cast<int>(hold.leg.size()));
+  for (int c = 0; c < jac.cols(); ++c) {
+    const int j = hold.leg[c];
+    const Frame& f = data.world_from_body[j];
+    const Vec3 w = f.rotation * model.joints[j].axis;
+    if (model.joints[j].type == JointType::revolute)
+      jac.col(c) << w.cross(foot - f.translation), w;
+    else
+      jac.col(c) << w, Vec3::Zero();
+  }
+  return jac;
+}
+
+bool within_limits(const Model& model, const Data& data, const FootHold& hold,
+                   const Eigen::VectorXd& q_before, double period) {
+  for (int j : hold.leg) {
+    const JointModel& joint = model.joints[j];
+    const double q = data.q[j];
+    const double reach = joint.max_speed * period * (1 + 1e-9);
+    if (q < joint.lower || q > joint.upper || std::abs(q - q_before[j]) > reach) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+HoldError hold_error(const Model& model, const Data& data, const FootHold& hold) {
+  const Twist e = foot_twist(model, data, hold);
+  return {e.head<3>().norm(), e.tail<3>().norm()};
+}
+
+bool restore_hold(const Model& model, Data& data, const FootHold& hold,
+                  const Eigen::VectorXd& q_before, double period) {
+  if (hold.leg.empty() || static_cast<int>(hold.leg.size()) > kMaxLegJoints) return false;
+  const int first = hold.leg.front(), last = model.joints[first].subtree_end;
+  for (int iteration = 0; iteration < kMaxIterations; ++iteration) {
+    const Twist e = foot_twist(model, data, hold);
+    if (e.head<3>().norm() < kPositionTolerance && e.tail<3>().norm() < kRotationTolerance)
+      return within_limits(model, data, hold, q_before, period);
+    const LegJacobian jac = leg_jacobian(model, data, hold);
+    Eigen::Matrix<double, 6, 6> normal = jac * jac.transpose();
+    normal.diagonal().array() += kDamping;
+    const LegStep dq = jac.transpose() * normal.ldlt().solve(e);
+    for (int c = 0; c < dq.size(); ++c) move_joint(model, data, hold.leg[c], dq[c]);
+    forward_kinematics(model, data, first, last);
+  }
+  return false;
+}
+
+}  // namespace jointly

@@ -1,0 +1,128 @@
+#include <jointly/core/model.hpp>
+
+#include <jointly/core/error.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace jointly {
+
+double Model::total_mass() const {
+  double m = root_body.mass;
+  for (const BodyMass& b : bodies) m += b.mass;
+  return m;
+}
+
+int Model::joint_index(std::string_view joint_name) const {
+  for (int i = 0; i < size(); ++i)
+    if (joints[i].name == joint_name) return i;
+  return -1;
+}
+
+const LinkFrame* Model::find_link(std::string_view link_name) const {
+  for (const LinkFrame& l : links)
+    if (l.name == link_name) return &l;
+  return nullptr;
+}
+
+std::vector<int> Model::path_from_root(int body) const {
+  std::vector<int> path;
+  for (int j = body; j >= 0; j = joints[j].parent) path.insert(path.begin(), j);
+  return path;
+}
+
+void finalize_model(Model& model) {
+  const int n = model.size();
+  for (int i = 0; i < n; ++i) {
+    JointModel& j = model.joints[i];
+    if (j.parent >= i) throw std::logic_error("model joints are not sorted parents first");
+    if (std::abs(j.axis.norm() - 1) > 1e-9)
+      throw InputError("joint '" + j.name + "': axis is not a unit vector");
+    j.subtree_end = i + 1;
+  }
+  // Depth-first order: a joint's subtree ends where the next joint hangs above it.
+  for (int i = n - 1; i >= 0; --i) {
+    const int p = model.joints[i].parent;
+    if (p >= 0) model.joints[p].subtree_end = std::max(model.joints[p].subtree_end, model.joints[i].subtree_end);
+  }
+  for (int i = 0; i < n; ++i)
+    for (int k = i + 1; k < model.joints[i].subtree_end; ++k)
+      if (model.joints[k].parent < i) throw std::logic_error("model joints are not in depth-first order");
+  if (model.bodies.size() != model.joints.size()) throw std::logic_error("one body per joint expected");
+}
+
+Data make_data(const Model& model) {
+  const int n = model.size();
+  Data data;
+  data.q = Eigen::VectorXd::Zero(n);
+  data.cos_q = Eigen::VectorXd::Ones(n);
+  data.sin_q = Eigen::VectorXd::Zero(n);
+  data.parent_from_body.resize(n);
+  data.world_from_body.resize(n);
+  return data;
+}
+
+void set_configuration(const Model& model, Data& data, const Eigen::VectorXd& q) {
+  data.q = q;
+  for (int i = 0; i < model.size(); ++i) {
+    data.cos_q[i] = std::cos(q[i]);
+    data.sin_q[i] = std::sin(q[i]);
+  }
+}
+
+void move_joint(const Model& model, Data& data, int i, double dq) {
+  data.q[i] += dq;
+  if (model.joints[i].type != JointType::revolute) return;
+  // A cycle's step is bounded by the speed limit (a few hundredths of a radian), where a short
+  // Taylor series is exact to double precision; larger moves take the library functions.
+  if (std::abs(dq) > 0.1) {
+    data.cos_q[i] = std::cos(data.q[i]);
+    data.sin_q[i] = std::sin(data.q[i]);
+    return;
+  }
+  const double d2 = dq * dq;
+  const double cd = 1 - d2 / 2 * (1 - d2 / 12 * (1 - d2 / 30 * (1 - d2 / 56)));
+  const double sd = dq * (1 - d2 / 6 * (1 - d2 / 20 * (1 - d2 / 42 * (1 - d2 / 72))));
+  const double c = data.cos_q[i], s = data.sin_q[i];
+  double nc = c * cd - s * sd, ns = s * cd + c * sd;
+  const double renorm = 1.5 - 0.5 * (nc * nc + ns * ns);  // one Newton step back to the unit circle
+  data.cos_q[i] = nc * renorm;
+  data.sin_q[i] = ns * renorm;
+}
+
+Frame joint_transform(const Model& model, const Data& data, int i) {
+  const JointModel& j = model.joints[i];
+  if (j.type == JointType::prismatic) return j.placement * Frame::Translation(j.axis * data.q[i]);
+  return j.placement * Frame{axis_rotation(j.axis, data.cos_q[i], data.sin_q[i]), Vec3::Zero()};
+}
+
+void forward_kinematics(const Model& model, Data& data) { forward_kinematics(model, data, 0, model.size()); }
+
+void forward_kinematics(const Model& model, Data& data, int first, int last) {
+  for (int i = first; i < last; ++i) {
+    data.parent_from_body[i] = joint_transform(model, data, i);
+    data.world_from_body[i] = world_frame(model, data, model.joints[i].parent) * data.parent_from_body[i];
+  }
+}
+
+Frame world_frame(const Model& model, const Data& data, int body) {
+  return body < 0 ? model.world_from_root : data.world_from_body[body];
+}
+
+Vec3 world_point(const Model& model, const Data& data, const BodyPoint& p) {
+  return world_frame(model, data, p.body).act(p.point);
+}
+
+Frame link_world_frame(const Model& model, const Data& data, const LinkFrame& link) {
+  return world_frame(model, data, link.body) * link.offset;
+}
+
+Vec3 center_of_mass(const Model& model, const Data& data) {
+  Vec3 moment = model.root_body.mass * model.world_from_root.act(model.root_body.com);
+  for (int i = 0; i < model.size(); ++i)
+    moment += model.bodies[i].mass * data.world_from_body[i].act(model.bodies[i].com);
+  return moment / model.total_mass();
+}
+
+}  // namespace jointly

@@ -1,0 +1,69 @@
+// A robot ready for the agents: its kinematic tree plus what URDF does not say (the profile):
+// the hand, the soles, the named postures, the default gains.
+//
+// Profile (JSON), every key optional except where noted:
+//   "name": text
+//   "urdf": path of the URDF, relative to the profile (used when no URDF is given)
+//   "hand": {"link": name (required), "point": [x, y, z] in the link frame}
+//   "soles": [{"link": name, "origin": [x, y, z] sole centre in the link frame,
+//              "x": [min, max], "y": [min, max] contact rectangle around it}, ...]
+//            the first sole is the root foot: the tree is rooted there, and the other feet are
+//            held by their legs. The support polygon is the convex hull of all soles.
+//   "world_posture": posture that defines the world frame: floor z = 0 at the root sole, axes of
+//            the root sole, origin midway between the sole centres
+//   "start_posture": the posture episodes start from ("zero" by default)
+//   "postures": {name: {joint: value, ...}}; joints not named are at 0 (clamped into their limits)
+//   "default_gains": {"alpha_target": a, "alpha_com": b, "joints": {joint: {"alpha_target": a,
+//            "alpha_com": b}}}
+// Without a profile the URDF root link is the world frame, the hand is the end of the longest
+// chain, and there is no balance objective.
+#pragma once
+
+#include <jointly/core/controller.hpp>
+#include <jointly/core/model.hpp>
+#include <jointly/robots/json_input.hpp>
+
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace jointly {
+
+struct Sole {
+  std::string link;
+  Vec3 origin = Vec3::Zero();  // centre of the sole, in the link frame
+  Vec2 x_range, y_range;       // contact rectangle around the centre
+};
+
+struct Robot {
+  Model model;
+  std::string hand_link;
+  BodyPoint hand;
+  std::vector<Sole> soles;  // soles.front() is the root foot
+  std::map<std::string, Eigen::VectorXd> postures;
+  std::string start_posture = "zero";
+  Gains default_gains;
+};
+
+// "hrp2" is the built-in HRP-2; anything else is a URDF file. The profile, when given, is a file.
+Robot load_robot(const std::string& robot, const std::optional<std::string>& profile_path = std::nullopt);
+
+const Eigen::VectorXd& posture(const Robot& robot, const std::string& name);
+
+// Joint values {"joint name": value} over q; `where` names their source in messages.
+Eigen::VectorXd with_joint_values(const Robot& robot, Eigen::VectorXd q, const Json& values, const std::string& where);
+
+// Gains from {"gains": {"joint": {"alpha_target": a, "alpha_com": b}}}, over the robot's defaults.
+Gains read_gains(const Robot& robot, const std::string& path);
+Json gains_json(const Robot& robot, const Gains& gains);
+
+// Joints named in a list, for failure sets; an unknown name is an InputError.
+std::vector<int> joint_indices(const Robot& robot, const std::vector<std::string>& names, const std::string& where);
+
+// The controller of a robot standing at q0: the support polygon of its soles there, its other
+// feet held where they are, these gains and failed agents.
+Controller stance_controller(const Robot& robot, const Eigen::VectorXd& q0, Gains gains,
+                             const std::vector<int>& failed = {});
+
+}  // namespace jointly

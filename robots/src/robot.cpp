@@ -1,0 +1,285 @@
+#include <jointly/robots/robot.hpp>
+
+#include <jointly/core/error.hpp>
+#include <jointly/robots/builtin.hpp>
+#include <jointly/robots/urdf.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+
+namespace jointly {
+namespace {
+
+// Gains used when neither the profile nor the user gives any.
+constexpr double kDefaultAlphaTarget = 0.01;
+constexpr double kDefaultAlphaCom = 0.01;
+
+struct ProfileSource {
+  Json json = Json::object();
+  std::string where;  // file name, for messages
+  std::filesystem::path dir;
+};
+
+Eigen::VectorXd zero_posture(const Model& model) {
+  Eigen::VectorXd q(model.size());
+  for (int i = 0; i < model.size(); ++i) q[i] = std::clamp(0.0, model.joints[i].lower, model.joints[i].upper);
+  return q;
+}
+
+std::vector<Sole> read_soles(const ProfileSource& p) {
+  std::vector<Sole> soles;
+  const auto it = p.json.find("soles");
+  if (it == p.json.end()) return soles;
+  const std::string where = key_path(p.where, "soles");
+  if (!it->is_array()) throw InputError(where + ": expected a list of soles");
+  for (std::size_t k = 0; k < it->size(); ++k) {
+    const std::string at = key_path(where, "[" + std::to_string(k) + "]");
+    const Json& s = (*it)[k];
+    require_object(s, at, {"link", "origin", "x", "y"});
+    Sole sole;
+    sole.link = text(required(s, "link", at), key_path(at, "link"));
+    if (s.contains("origin")) sole.origin = vec3(s["origin"], key_path(at, "origin"));
+    sole.x_range = interval(required(s, "x", at), key_path(at, "x"));
+    sole.y_range = interval(required(s, "y", at), key_path(at, "y"));
+    soles.push_back(sole);
+  }
+  return soles;
+}
+
+const LinkFrame& named_link(const Robot& robot, const std::string& name, const std::string& where) {
+  const LinkFrame* link = robot.model.find_link(name);
+  if (!link) throw InputError(where + ": no link named '" + name + "' in the robot");
+  return *link;
+}
+
+// The link at the end of the longest chain: a sensible hand when nobody names one.
+BodyPoint deepest_link(const Robot& robot, std::string& name) {
+  std::size_t best = 0;
+  BodyPoint hand;
+  name = robot.model.root_link;
+  for (const LinkFrame& l : robot.model.links) {
+    const std::size_t depth = l.body < 0 ? 0 : robot.model.path_from_root(l.body).size();
+    if (depth > best) {
+      best = depth;
+      hand = {l.body, l.offset.translation};
+      name = l.name;
+    }
+  }
+  return hand;
+}
+
+void read_hand(const ProfileSource& p, Robot& robot) {
+  const auto it = p.json.find("hand");
+  if (it == p.json.end()) {
+    robot.hand = deepest_link(robot, robot.hand_link);
+    return;
+  }
+  const std::string where = key_path(p.where, "hand");
+  require_object(*it, where, {"link", "point"});
+  robot.hand_link = text(required(*it, "link", where), key_path(where, "link"));
+  const Vec3 point = it->contains("point") ? vec3((*it)["point"], key_path(where, "point")) : Vec3::Zero();
+  const LinkFrame& link = named_link(robot, robot.hand_link, key_path(where, "link"));
+  robot.hand = {link.body, link.offset.act(point)};
+}
+
+void check_within_limits(const Robot& robot, const Eigen::VectorXd& q, const std::string& where) {
+  for (int i = 0; i < robot.model.size(); ++i) {
+    const JointModel& j = robot.model.joints[i];
+    if (q[i] < j.lower || q[i] > j.upper)
+      throw InputError(key_path(where, j.name) + ": " + std::to_string(q[i]) + " is outside the joint's limits [" +
+                       std::to_string(j.lower) + ", " + std::to_string(j.upper) + "]");
+  }
+}
+
+void read_postures(const ProfileSource& p, Robot& robot) {
+  robot.postures["zero"] = zero_posture(robot.model);
+  const auto it = p.json.find("postures");
+  if (it != p.json.end()) {
+    const std::string where = key_path(p.where, "postures");
+    if (!it->is_object()) throw InputError(where + ": expected {name: {joint: value}}");
+    for (const auto& [name, values] : it->items()) {
+      const std::string at = key_path(where, name);
+      const Eigen::VectorXd q = with_joint_values(robot, zero_posture(robot.model), values, at);
+      check_within_limits(robot, q, at);
+      robot.postures[name] = q;
+    }
+  }
+  if (p.json.contains("start_posture")) {
+    const std::string where = key_path(p.where, "start_posture");
+    robot.start_posture = text(p.json["start_posture"], where);
+    if (!robot.postures.count(robot.start_posture))
+      throw InputError(where + ": no posture named '" + robot.start_posture + "'");
+  }
+}
+
+Gains gains_over(const Robot& robot, Gains gains, const Json& joints, const std::string& where) {
+  if (!joints.is_object()) throw InputError(where + ": expected {joint: {alpha_target, alpha_com}}");
+  for (const auto& [name, g] : joints.items()) {
+    const std::string at = key_path(where, name);
+    const int i = robot.model.joint_index(name);
+    if (i < 0) throw InputError(at + ": no joint of that name in the robot");
+    require_object(g, at, {"alpha_target", "alpha_com"});
+    for (auto [key, target] : {std::pair{"alpha_target", &gains.alpha_target}, std::pair{"alpha_com", &gains.alpha_com}}) {
+      if (!g.contains(key)) continue;
+      const double v = finite_number(g[key], key_path(at, key));
+      if (v < 0) throw InputError(key_path(at, key) + ": a gain cannot be negative");
+      (*target)[i] = v;
+    }
+  }
+  return gains;
+}
+
+void read_default_gains(const ProfileSource& p, Robot& robot) {
+  double alpha_target = kDefaultAlphaTarget, alpha_com = kDefaultAlphaCom;
+  const auto it = p.json.find("default_gains");
+  if (it == p.json.end()) {
+    robot.default_gains = uniform_gains(robot.model, alpha_target, alpha_com);
+    return;
+  }
+  const std::string where = key_path(p.where, "default_gains");
+  require_object(*it, where, {"alpha_target", "alpha_com", "joints"});
+  if (it->contains("alpha_target")) alpha_target = finite_number((*it)["alpha_target"], key_path(where, "alpha_target"));
+  if (it->contains("alpha_com")) alpha_com = finite_number((*it)["alpha_com"], key_path(where, "alpha_com"));
+  robot.default_gains = uniform_gains(robot.model, alpha_target, alpha_com);
+  if (it->contains("joints"))
+    robot.default_gains = gains_over(robot, robot.default_gains, (*it)["joints"], key_path(where, "joints"));
+}
+
+Frame sole_frame(const Robot& robot, const Data& data, const Sole& sole) {
+  const LinkFrame& link = *robot.model.find_link(sole.link);
+  return link_world_frame(robot.model, data, link) * Frame::Translation(sole.origin);
+}
+
+// Floor z = 0 at the root sole, axes of the root sole, origin midway between the sole centres.
+void place_world(const ProfileSource& p, Robot& robot) {
+  if (robot.soles.empty()) return;
+  std::string name = "zero";
+  if (p.json.contains("world_posture")) name = text(p.json["world_posture"], key_path(p.where, "world_posture"));
+  if (!robot.postures.count(name))
+    throw InputError(key_path(p.where, "world_posture") + ": no posture named '" + name + "'");
+  Data data = make_data(robot.model);
+  set_configuration(robot.model, data, robot.postures[name]);
+  forward_kinematics(robot.model, data);
+  Vec3 mid = Vec3::Zero();
+  for (const Sole& s : robot.soles) mid += sole_frame(robot, data, s).translation;
+  mid /= static_cast<double>(robot.soles.size());
+  const Frame root_sole = sole_frame(robot, data, robot.soles.front());
+  mid.z() = root_sole.translation.z();  // the floor is the root sole's plane
+  robot.model.world_from_root = Frame{root_sole.rotation, mid}.inverse();
+}
+
+ProfileSource profile_source(const std::string& robot, const std::optional<std::string>& path) {
+  ProfileSource p;
+  if (path) {
+    p.json = read_json_file(*path);
+    p.where = *path;
+    p.dir = std::filesystem::path(*path).parent_path();
+  } else if (robot == "hrp2") {
+    p.json = Json::parse(builtin_hrp2_profile());
+    p.where = "hrp2 profile";
+  } else {
+    return p;
+  }
+  require_object(p.json, p.where,
+                 {"name", "urdf", "hand", "soles", "world_posture", "start_posture", "postures", "default_gains"});
+  return p;
+}
+
+urdf::ModelInterfaceSharedPtr robot_urdf(const std::string& robot, const ProfileSource& p, std::string& source) {
+  if (robot == "hrp2") {
+    source = "hrp2.urdf (built in)";
+    return parse_urdf(std::string(builtin_hrp2_urdf()), source);
+  }
+  source = robot;
+  if (robot.empty() && p.json.contains("urdf"))
+    source = (p.dir / text(p.json["urdf"], key_path(p.where, "urdf"))).string();
+  if (source.empty()) throw InputError("no robot given: name a URDF file or 'hrp2'");
+  return read_urdf_file(source);
+}
+
+}  // namespace
+
+Robot load_robot(const std::string& robot_name, const std::optional<std::string>& profile_path) {
+  const ProfileSource p = profile_source(robot_name, profile_path);
+  std::string source;
+  const auto urdf = robot_urdf(robot_name, p, source);
+  Robot robot;
+  robot.soles = read_soles(p);
+  for (const Sole& s : robot.soles)
+    if (!urdf->getLink(s.link)) throw InputError(key_path(p.where, "soles") + ": no link named '" + s.link + "' in " + source);
+  robot.model = model_from_urdf(*urdf, source, robot.soles.empty() ? "" : robot.soles.front().link);
+  if (p.json.contains("name")) robot.model.name = text(p.json["name"], key_path(p.where, "name"));
+  read_hand(p, robot);
+  read_postures(p, robot);
+  read_default_gains(p, robot);
+  place_world(p, robot);
+  return robot;
+}
+
+const Eigen::VectorXd& posture(const Robot& robot, const std::string& name) {
+  const auto it = robot.postures.find(name);
+  if (it == robot.postures.end()) throw InputError("no posture named '" + name + "'");
+  return it->second;
+}
+
+Eigen::VectorXd with_joint_values(const Robot& robot, Eigen::VectorXd q, const Json& values, const std::string& where) {
+  if (!values.is_object()) throw InputError(where + ": expected {joint name: value}");
+  for (const auto& [name, value] : values.items()) {
+    const int i = robot.model.joint_index(name);
+    if (i < 0) throw InputError(key_path(where, name) + ": no joint of that name in the robot");
+    q[i] = finite_number(value, key_path(where, name));
+  }
+  return q;
+}
+
+Gains read_gains(const Robot& robot, const std::string& path) {
+  const Json json = read_json_file(path);
+  if (!json.is_object()) throw InputError(path + ": expected an object with a \"gains\" key");
+  return gains_over(robot, robot.default_gains, required(json, "gains", path), key_path(path, "gains"));
+}
+
+Json gains_json(const Robot& robot, const Gains& gains) {
+  Json j = Json::object();
+  for (int i = 0; i < robot.model.size(); ++i)
+    j[robot.model.joints[i].name] = {{"alpha_target", gains.alpha_target[i]}, {"alpha_com", gains.alpha_com[i]}};
+  return j;
+}
+
+std::vector<int> joint_indices(const Robot& robot, const std::vector<std::string>& names, const std::string& where) {
+  std::vector<int> indices;
+  for (const std::string& name : names) {
+    const int i = robot.model.joint_index(name);
+    if (i < 0) throw InputError(where + ": no joint named '" + name + "' in the robot");
+    indices.push_back(i);
+  }
+  return indices;
+}
+
+Controller stance_controller(const Robot& robot, const Eigen::VectorXd& q0, Gains gains, const std::vector<int>& failed) {
+  const Model& model = robot.model;
+  Data data = make_data(model);
+  set_configuration(model, data, q0);
+  forward_kinematics(model, data);
+  std::vector<Vec2> corners;
+  std::vector<FootHold> holds;
+  const std::vector<int> hand_path = robot.hand.body < 0 ? std::vector<int>{} : model.path_from_root(robot.hand.body);
+  for (std::size_t k = 0; k < robot.soles.size(); ++k) {
+    const Sole& sole = robot.soles[k];
+    const Frame world_sole = sole_frame(robot, data, sole);
+    for (double x : {sole.x_range[0], sole.x_range[1]})
+      for (double y : {sole.y_range[0], sole.y_range[1]}) corners.push_back(world_sole.act(Vec3(x, y, 0)).head<2>());
+    if (k == 0) continue;  // the root foot is the fixed base of the tree
+    const LinkFrame& link = *model.find_link(sole.link);
+    FootHold hold{sole.link, {}, link.body, link.offset * Frame::Translation(sole.origin), world_sole};
+    if (link.body >= 0)
+      for (int j : model.path_from_root(link.body))
+        if (std::find(hand_path.begin(), hand_path.end(), j) == hand_path.end()) hold.leg.push_back(j);
+    if (!hold.leg.empty()) holds.push_back(hold);  // a foot on the root body stands on its own
+  }
+  Controller c = make_controller(model, robot.hand, convex_support(corners), holds, std::move(gains));
+  for (int i : failed) c.locked[i] = 1;
+  return c;
+}
+
+}  // namespace jointly

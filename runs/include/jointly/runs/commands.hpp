@@ -1,0 +1,11 @@
+// The jointly command line: each command registers its options on a CLI11 app and runs from them.
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+namespace jointly {
+
+void add_robot_command(CLI::App& app);
+void add_reach_command(CLI::App& app);
+
+}  // namespace jointly

@@ -1,0 +1,24 @@
+// jointly: joint agents that move a humanoid's hand to a target without falling.
+#include <jointly/core/error.hpp>
+#include <jointly/runs/commands.hpp>
+
+#include <iostream>
+
+int main(int argc, char** argv) {
+  CLI::App app{"jointly: one gradient-descent agent per joint (Lucidarme's distributed architecture)"};
+  app.require_subcommand(1);
+  jointly::add_robot_command(app);
+  jointly::add_reach_command(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::Success& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::cerr << "jointly: " << e.what() << " (see --help)\n";
+    return 2;
+  } catch (const jointly::InputError& e) {
+    std::cerr << "jointly: " << e.what() << "\n";
+    return 2;
+  }
+  return 0;
+}

@@ -1,0 +1,96 @@
+// `jointly reach`: one episode from the start posture to a target.
+#include "cli_common.hpp"
+
+#include <jointly/core/episode.hpp>
+#include <jointly/runs/commands.hpp>
+#include <jointly/runs/output.hpp>
+
+#include <iostream>
+#include <memory>
+#include <sstream>
+
+namespace jointly {
+namespace {
+
+struct ReachCommand {
+  RobotOptions robot;
+  std::vector<std::string> target;
+  std::string alpha_file;
+  std::vector<std::string> failed;
+  std::string posture;
+  EpisodeOptions episode;
+  std::string out_file;
+  bool json = false;
+};
+
+Json summary_json(const Robot& robot, const Vec3& target, const Episode& e) {
+  return {{"robot", robot.model.name},
+          {"target", json_of(target)},
+          {"outcome", outcome_name(e.outcome)},
+          {"cycles", e.cycles},
+          {"final_distance", e.final_distance},
+          {"max_foot_slip", e.max_foot_slip},
+          {"max_foot_tilt", e.max_foot_tilt},
+          {"min_support_margin", e.min_support_margin}};
+}
+
+Json trace_json(const Robot& robot, const Episode& e) {
+  Json joints = Json::array();
+  for (const JointModel& j : robot.model.joints) joints.push_back(j.name);
+  Json cycles = Json::array();
+  for (const CycleRecord& r : e.trace)
+    cycles.push_back({{"q", std::vector<double>(r.q.data(), r.q.data() + r.q.size())},
+                      {"hand", json_of(r.hand)},
+                      {"com", json_of(r.com)},
+                      {"gamma", r.gamma},
+                      {"target_distance", r.target_distance},
+                      {"com_distance", r.com_distance},
+                      {"support_margin", r.support_margin}});
+  return {{"joints", joints}, {"trace", cycles}};
+}
+
+void run(ReachCommand c) {
+  const Vec3 target = parse_point(c.target, "--target");
+  const Robot robot = load_robot(c.robot);
+  const Gains gains = c.alpha_file.empty() ? robot.default_gains : read_gains(robot, c.alpha_file);
+  const std::vector<int> failed = joint_indices(robot, c.failed, "--fail");
+  const Eigen::VectorXd& q0 = posture(robot, c.posture.empty() ? robot.start_posture : c.posture);
+  const Controller controller = stance_controller(robot, q0, gains, failed);
+  c.episode.record = !c.out_file.empty();
+  const Episode e = run_episode(robot.model, controller, q0, target, c.episode);
+  Json summary = summary_json(robot, target, e);
+  if (!c.out_file.empty()) {
+    Json full = summary;
+    full["period"] = controller.period;
+    full.update(trace_json(robot, e));
+    write_json_atomically(c.out_file, full);
+  }
+  if (c.json) {
+    std::cout << summary.dump(2) << "\n";
+    return;
+  }
+  std::cout << "outcome " << summary["outcome"].get<std::string>() << " after " << e.cycles << " cycles ("
+            << e.cycles * controller.period << " s)\n"
+            << "final distance " << e.final_distance << " m, max foot slip " << e.max_foot_slip
+            << " m, min support margin " << e.min_support_margin << " m\n";
+}
+
+}  // namespace
+
+void add_reach_command(CLI::App& app) {
+  auto options = std::make_shared<ReachCommand>();
+  CLI::App* cmd = app.add_subcommand("reach", "Run one episode: the agents move the hand to a target");
+  add_robot_options(*cmd, options->robot);
+  cmd->add_option("--target", options->target, "target X Y Z in the world frame (m)")->required()->expected(3);
+  cmd->add_option("--alpha", options->alpha_file, "gains file {\"gains\": {joint: {alpha_target, alpha_com}}}");
+  cmd->add_option("--fail", options->failed, "failed agents (joint names, comma separated)")->delimiter(',');
+  cmd->add_option("--posture", options->posture, "start posture (default: the profile's)");
+  cmd->add_option("--max-cycles", options->episode.max_cycles, "cycle limit")->capture_default_str()->check(CLI::PositiveNumber);
+  cmd->add_option("--tolerance", options->episode.tolerance, "reached below this distance (m)")
+      ->capture_default_str()->check(CLI::PositiveNumber);
+  cmd->add_option("--out", options->out_file, "write the recorded episode (JSON)");
+  cmd->add_flag("--json", options->json, "print the summary as JSON");
+  cmd->callback([options] { run(*options); });
+}
+
+}  // namespace jointly

@@ -1,0 +1,95 @@
+// `jointly robot`: what the agents will act on, in the world frame.
+#include "cli_common.hpp"
+
+#include <jointly/runs/commands.hpp>
+
+#include <cmath>
+#include <iomanip>
+#include <iostream>
+#include <memory>
+
+namespace jointly {
+namespace {
+
+struct RobotCommand {
+  RobotOptions robot;
+  std::string posture;
+  std::string q_file;
+  bool json = false;
+};
+
+Json limit_json(double v) { return std::isfinite(v) ? Json(v) : Json(nullptr); }
+
+Json describe(const Robot& robot, const std::string& posture_name, const Data& data) {
+  const Model& model = robot.model;
+  Json joints = Json::array();
+  for (int i = 0; i < model.size(); ++i) {
+    const JointModel& j = model.joints[i];
+    joints.push_back({{"name", j.name},
+                      {"type", j.type == JointType::revolute ? "revolute" : "prismatic"},
+                      {"lower", limit_json(j.lower)},
+                      {"upper", limit_json(j.upper)},
+                      {"max_speed", j.max_speed},
+                      {"q", data.q[i]}});
+  }
+  Json frames = Json::object();
+  for (const LinkFrame& link : model.links) frames[link.name] = json_of(link_world_frame(model, data, link).translation);
+  return {{"robot", model.name},
+          {"posture", posture_name},
+          {"root_link", model.root_link},
+          {"hand_link", robot.hand_link},
+          {"hand", json_of(world_point(model, data, robot.hand))},
+          {"total_mass", model.total_mass()},
+          {"com", json_of(center_of_mass(model, data))},
+          {"joints", joints},
+          {"frames", frames}};
+}
+
+void print_table(const Json& d) {
+  std::cout << "robot " << d["robot"].get<std::string>() << " in posture " << d["posture"].get<std::string>()
+            << " (root link " << d["root_link"].get<std::string>() << ", hand " << d["hand_link"].get<std::string>()
+            << ")\n";
+  std::cout << std::fixed << std::setprecision(4);
+  std::cout << "total mass " << d["total_mass"].get<double>() << " kg, COM " << d["com"].dump() << " m\n\n";
+  std::cout << std::left << std::setw(20) << "joint" << std::right << std::setw(10) << "q" << std::setw(10) << "lower"
+            << std::setw(10) << "upper" << std::setw(10) << "speed" << "\n";
+  for (const Json& j : d["joints"]) {
+    auto num = [](const Json& v) { return v.is_null() ? std::string("inf") : std::to_string(v.get<double>()).substr(0, 7); };
+    std::cout << std::left << std::setw(20) << j["name"].get<std::string>() << std::right << std::setw(10)
+              << num(j["q"]) << std::setw(10) << num(j["lower"]) << std::setw(10) << num(j["upper"]) << std::setw(10)
+              << num(j["max_speed"]) << "\n";
+  }
+  std::cout << "\n" << std::left << std::setw(20) << "link frame" << "world position (m)\n";
+  for (const auto& [name, p] : d["frames"].items())
+    std::cout << std::setw(20) << name << std::right << std::setw(10) << p[0].get<double>() << std::setw(10)
+              << p[1].get<double>() << std::setw(10) << p[2].get<double>() << std::left << "\n";
+}
+
+void run(const RobotCommand& c) {
+  const Robot robot = load_robot(c.robot);
+  const std::string posture_name = c.posture.empty() ? robot.start_posture : c.posture;
+  Eigen::VectorXd q = posture(robot, posture_name);
+  if (!c.q_file.empty()) q = with_joint_values(robot, q, read_json_file(c.q_file), c.q_file);
+  Data data = make_data(robot.model);
+  set_configuration(robot.model, data, q);
+  forward_kinematics(robot.model, data);
+  const Json d = describe(robot, posture_name, data);
+  if (c.json)
+    std::cout << d.dump(2) << "\n";
+  else
+    print_table(d);
+}
+
+}  // namespace
+
+void add_robot_command(CLI::App& app) {
+  auto options = std::make_shared<RobotCommand>();
+  CLI::App* cmd = app.add_subcommand("robot", "Show a robot: joints and limits, mass, COM, link frames in the world");
+  add_robot_options(*cmd, options->robot);
+  cmd->add_option("--posture", options->posture, "named posture (default: the profile's start posture)");
+  cmd->add_option("--q", options->q_file, "JSON file {\"joint name\": value} applied over the posture");
+  cmd->add_flag("--json", options->json, "print JSON instead of a table");
+  cmd->callback([options] { run(*options); });
+}
+
+}  // namespace jointly
