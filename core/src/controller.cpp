@@ -23,14 +23,17 @@ Controller make_controller(const Model& model, BodyPoint hand, SupportPolygon su
   c.gains = std::move(gains);
   c.locked.assign(model.size(), 0);
   c.held.assign(model.size(), 0);
-  for (const FootHold& h : c.holds)
+  c.carries_hips.assign(model.size(), 0);
+  for (const FootHold& h : c.holds) {
     for (int j : h.leg) c.held[j] = 1;
+    for (int j = model.joints[h.leg.front()].parent; j >= 0; j = model.joints[j].parent) c.carries_hips[j] = 1;
+  }
   c.period = period;
   return c;
 }
 
 CycleState make_cycle_state(const Model& model, const Eigen::VectorXd& q) {
-  CycleState s{make_data(model), make_agent_data(model), q, q, q};
+  CycleState s{make_data(model), make_agent_data(model), q, q, q, q};
   set_configuration(model, s.kinematics, q);
   forward_kinematics(model, s.kinematics);
   return s;
@@ -68,6 +71,19 @@ bool legs_follow(const Model& model, const Controller& controller, CycleState& s
   return true;
 }
 
+// Moves every agent by its step from the saved state and lets the legs follow; on failure the
+// saved state is back. With no hip-carrier moving, the legs have nothing to follow.
+bool try_steps(const Model& model, const Controller& controller, CycleState& s) {
+  restore(s);
+  for (int i = 0; i < model.size(); ++i)
+    if (s.agents.step[i] != 0) move_joint(model, s.kinematics, i, s.agents.step[i]);
+  forward_kinematics(model, s.kinematics);
+  if (legs_follow(model, controller, s)) return true;
+  restore(s);
+  forward_kinematics(model, s.kinematics);
+  return false;
+}
+
 }  // namespace
 
 void step(const Model& model, const Controller& controller, CycleState& state) {
@@ -81,19 +97,20 @@ void step(const Model& model, const Controller& controller, CycleState& state) {
                      : 0.0;
   }
   save(state);
-  state.blocked = false;
-  for (state.backtracks = 0; state.backtracks < 4; ++state.backtracks) {
+  state.blocked = !try_steps(model, controller, state);
+  if (state.blocked) {
+    // A leg cannot follow the whole step: the agents that carry its hip take their steps one at
+    // a time, each kept only if the legs can follow it together with those kept before.
+    Eigen::VectorXd& wanted = state.wanted_step;
+    wanted = a.step;
     for (int i = 0; i < model.size(); ++i)
-      if (a.step[i] != 0) move_joint(model, state.kinematics, i, a.step[i]);
-    forward_kinematics(model, state.kinematics);
-    if (legs_follow(model, controller, state)) break;
-    restore(state);
-    a.step *= 0.5;
-  }
-  if (state.backtracks == 4) {
-    state.blocked = true;
-    a.step.setZero();
-    forward_kinematics(model, state.kinematics);
+      if (controller.carries_hips[i]) a.step[i] = 0;
+    for (int i = 0; i < model.size(); ++i) {
+      if (!controller.carries_hips[i] || wanted[i] == 0) continue;
+      a.step[i] = wanted[i];
+      if (!try_steps(model, controller, state)) a.step[i] = 0;
+    }
+    try_steps(model, controller, state);
   }
   // What every joint actually did this cycle, the legs' closure included.
   a.step = state.kinematics.q - state.saved_q;

@@ -38,6 +38,7 @@ struct Controller {
   Gains gains;
   std::vector<char> locked;     // failed agents: they never move, and still relay messages
   std::vector<char> held;       // derived: joints that belong to a leg of `holds`
+  std::vector<char> carries_hips;  // derived: joints between the root and a held leg
   double period = 0.005;        // s
 };
 
@@ -50,8 +51,8 @@ struct CycleState {
   Data kinematics;
   AgentData agents;
   Eigen::VectorXd saved_q, saved_cos, saved_sin;
-  int backtracks = 0;  // halvings of the last step that a leg asked for
-  bool blocked = false;  // the last step could not be followed by a leg and was dropped
+  Eigen::VectorXd wanted_step;  // the agents' step before a leg vetoed part of it
+  bool blocked = false;         // a leg could not follow the whole of the last step
 };
 
 // State at configuration q, with the frames of a forward sweep.
@@ -61,8 +62,8 @@ CycleState make_cycle_state(const Model& model, const Eigen::VectorXd& q);
 void sense(const Model& model, const Controller& controller, const Vec3& target, CycleState& state);
 
 // Eq. 4 for every free agent, bounded by its speed and position limits, then the legs' closure.
-// If a leg cannot follow (its limits or its speed), the step is halved, up to three times, and
-// dropped after that. Leaves the frames current.
+// If a leg cannot follow (its limits or its speed), the agents that carry its hip keep only the
+// steps it can follow; the others move on. Leaves the frames current.
 void step(const Model& model, const Controller& controller, CycleState& state);
 
 // sense() then step().
