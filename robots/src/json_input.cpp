@@ -19,9 +19,10 @@ Json read_json_file(const std::string& path) {
 }
 
 std::string key_path(const std::string& where, std::string_view key) {
+  // "file.json: a.b[2].c": the file, then the path of keys inside it.
+  if (where.find(": ") == std::string::npos) return where + ": " + std::string(key);
   if (!key.empty() && key.front() == '[') return where + std::string(key);
-  const bool top = where.empty() || where.back() == ' ';
-  return where + (top ? "" : ".") + std::string(key);
+  return where + "." + std::string(key);
 }
 
 void require_object(const Json& object, const std::string& where, std::initializer_list<std::string_view> allowed) {

@@ -217,9 +217,9 @@ Robot load_robot(const std::string& robot_name, const std::optional<std::string>
   return robot;
 }
 
-const Eigen::VectorXd& posture(const Robot& robot, const std::string& name) {
+const Eigen::VectorXd& posture(const Robot& robot, const std::string& name, const std::string& where) {
   const auto it = robot.postures.find(name);
-  if (it == robot.postures.end()) throw InputError("no posture named '" + name + "'");
+  if (it == robot.postures.end()) throw InputError(where + ": no posture named '" + name + "'");
   return it->second;
 }
 

@@ -54,7 +54,7 @@ void run(ReachCommand c) {
   const Robot robot = load_robot(c.robot);
   const Gains gains = c.alpha_file.empty() ? robot.default_gains : read_gains(robot, c.alpha_file);
   const std::vector<int> failed = joint_indices(robot, c.failed, "--fail");
-  const Eigen::VectorXd& q0 = posture(robot, c.posture.empty() ? robot.start_posture : c.posture);
+  const Eigen::VectorXd& q0 = posture(robot, c.posture.empty() ? robot.start_posture : c.posture, "--posture");
   const Controller controller = stance_controller(robot, q0, gains, failed);
   c.episode.record = !c.out_file.empty();
   const Episode e = run_episode(robot.model, controller, q0, target, c.episode);
@@ -62,6 +62,8 @@ void run(ReachCommand c) {
   if (!c.out_file.empty()) {
     Json full = summary;
     full["period"] = controller.period;
+    full["support_polygon"] = Json::array();
+    for (const Vec2& v : controller.support.vertices) full["support_polygon"].push_back({v.x(), v.y()});
     full.update(trace_json(robot, e));
     write_json_atomically(c.out_file, full);
   }

@@ -68,7 +68,7 @@ void print_table(const Json& d) {
 void run(const RobotCommand& c) {
   const Robot robot = load_robot(c.robot);
   const std::string posture_name = c.posture.empty() ? robot.start_posture : c.posture;
-  Eigen::VectorXd q = posture(robot, posture_name);
+  Eigen::VectorXd q = posture(robot, posture_name, "--posture");
   if (!c.q_file.empty()) q = with_joint_values(robot, q, read_json_file(c.q_file), c.q_file);
   Data data = make_data(robot.model);
   set_configuration(robot.model, data, q);

@@ -49,7 +49,7 @@ struct Robot {
 // "hrp2" is the built-in HRP-2; anything else is a URDF file. The profile, when given, is a file.
 Robot load_robot(const std::string& robot, const std::optional<std::string>& profile_path = std::nullopt);
 
-const Eigen::VectorXd& posture(const Robot& robot, const std::string& name);
+const Eigen::VectorXd& posture(const Robot& robot, const std::string& name, const std::string& where = "posture");
 
 // Joint values {"joint name": value} over q; `where` names their source in messages.
 Eigen::VectorXd with_joint_values(const Robot& robot, Eigen::VectorXd q, const Json& values, const std::string& where);
