@@ -1,0 +1,174 @@
+// What one control cycle of the joint agents costs, next to what an independent library (KDL)
+// needs for the forward kinematics and centre of mass of the same tree alone.
+//
+//   BM_AgentCycle/hrp2      control_cycle() on the built-in HRP-2 standing on both feet: sense
+//                           (backward sweep, shared state, every agent's gradients) then step
+//                           (eq. 4, forward sweep, the left leg's closure).
+//   BM_AgentSense/hrp2      sense() alone, on fixed frames: the backward sweep and the gradients.
+//   BM_AgentForward/hrp2    forward_kinematics() alone: the agents' forward sweep.
+//   BM_KdlTreeFkCom/hrp2    tests/support kdl_fk_com() on the KDL tree of the same URDF: every
+//                           segment's frame and the whole-body COM (it also fills a std::map of
+//                           frames by link name, as the test oracle does).
+//   BM_AgentCycle/chain:N   control_cycle() on a synthetic serial chain of N revolute joints
+//                           (no balance, no held foot); reported with its O(N) fit.
+// The counters give the number of joints (and KDL segments), and the time per joint, so that
+// AgentCycle/hrp2 / KdlTreeFkCom/hrp2 can be read off the two time columns.
+//
+// The cycling benchmarks put the robot back at its start posture every kResetEvery iterations so
+// that it keeps moving instead of sitting at the target. The reset (one set_configuration and one
+// forward sweep, less than one cycle's work) is done inline, without pausing the timer: pausing
+// costs more than the reset itself, and once every 300 cycles it adds well under 1 % to the time.
+//
+// Run (Release build):
+//   build/tests/bench/jointly_bench --benchmark_min_time=0.5
+#include "support/kdl_tree.hpp"
+
+#include <jointly/core/controller.hpp>
+#include <jointly/core/model.hpp>
+#include <jointly/robots/builtin.hpp>
+#include <jointly/robots/robot.hpp>
+#include <jointly/robots/urdf.hpp>
+
+#include <benchmark/benchmark.h>
+
+#include <map>
+#include <string>
+
+namespace jointly {
+namespace {
+
+constexpr int kResetEvery = 300;
+
+void reset(const Model& model, CycleState& state, const Eigen::VectorXd& q0) {
+  set_configuration(model, state.kinematics, q0);
+  forward_kinematics(model, state.kinematics);
+}
+
+void joint_counters(benchmark::State& state, int joints) {
+  state.counters["joints"] = joints;
+  // Seconds per joint and cycle.
+  state.counters["per_joint"] =
+      benchmark::Counter(joints, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+}
+
+// Runs control cycles towards `target` from q0, back at q0 every kResetEvery cycles.
+void run_cycles(benchmark::State& state, const Model& model, const Controller& controller,
+                const Eigen::VectorXd& q0, const Vec3& target) {
+  CycleState cycle = make_cycle_state(model, q0);
+  int since_reset = 0;
+  for (auto _ : state) {
+    if (++since_reset == kResetEvery) {
+      reset(model, cycle, q0);
+      since_reset = 0;
+    }
+    control_cycle(model, controller, target, cycle);
+    benchmark::DoNotOptimize(cycle.kinematics.q.data());
+    benchmark::ClobberMemory();
+  }
+  joint_counters(state, model.size());
+}
+
+const Robot& hrp2() {
+  static const Robot robot = load_robot("hrp2");
+  return robot;
+}
+
+const Vec3 kHrp2Target(0.25, -0.15, 0.05);
+
+void BM_AgentCycleHrp2(benchmark::State& state) {
+  const Robot& robot = hrp2();
+  const Eigen::VectorXd& q0 = posture(robot, robot.start_posture);
+  const Controller controller = stance_controller(robot, q0, robot.default_gains);
+  run_cycles(state, robot.model, controller, q0, kHrp2Target);
+}
+BENCHMARK(BM_AgentCycleHrp2)->Name("BM_AgentCycle/hrp2");
+
+void BM_AgentSenseHrp2(benchmark::State& state) {
+  const Robot& robot = hrp2();
+  const Eigen::VectorXd& q0 = posture(robot, robot.start_posture);
+  const Controller controller = stance_controller(robot, q0, robot.default_gains);
+  CycleState cycle = make_cycle_state(robot.model, q0);
+  for (auto _ : state) {
+    sense(robot.model, controller, kHrp2Target, cycle);
+    benchmark::DoNotOptimize(cycle.agents.grad_target.data());
+    benchmark::DoNotOptimize(cycle.agents.grad_com.data());
+    benchmark::ClobberMemory();
+  }
+  joint_counters(state, robot.model.size());
+}
+BENCHMARK(BM_AgentSenseHrp2)->Name("BM_AgentSense/hrp2");
+
+void BM_AgentForwardHrp2(benchmark::State& state) {
+  const Robot& robot = hrp2();
+  const Eigen::VectorXd& q0 = posture(robot, robot.start_posture);
+  Data data = make_data(robot.model);
+  set_configuration(robot.model, data, q0);
+  for (auto _ : state) {
+    forward_kinematics(robot.model, data);
+    benchmark::DoNotOptimize(data.world_from_body.data());
+    benchmark::ClobberMemory();
+  }
+  joint_counters(state, robot.model.size());
+}
+BENCHMARK(BM_AgentForwardHrp2)->Name("BM_AgentForward/hrp2");
+
+void BM_KdlTreeFkComHrp2(benchmark::State& state) {
+  const Robot& robot = hrp2();
+  const auto urdf = parse_urdf(std::string(builtin_hrp2_urdf()), "hrp2");
+  const KDL::Tree tree = testing::kdl_tree(*urdf);
+  const Eigen::VectorXd& q0 = posture(robot, robot.start_posture);
+  std::map<std::string, double> q;
+  for (int i = 0; i < robot.model.size(); ++i) q[robot.model.joints[i].name] = q0[i];
+  for (auto _ : state) {
+    for (auto& [name, value] : q) value += 1e-6;  // a new configuration every time
+    testing::KdlPose pose = testing::kdl_fk_com(tree, q);
+    benchmark::DoNotOptimize(pose.com.data);
+    benchmark::ClobberMemory();
+  }
+  joint_counters(state, robot.model.size());
+  state.counters["segments"] = static_cast<double>(tree.getNrOfSegments());
+}
+BENCHMARK(BM_KdlTreeFkComHrp2)->Name("BM_KdlTreeFkCom/hrp2");
+
+// A serial chain of n revolute joints about z, y, x in turn, 0.1 m apart, 1 kg per body.
+Model serial_chain(int n) {
+  Model model;
+  model.name = "chain_" + std::to_string(n);
+  model.root_link = "base";
+  model.links.push_back({"base", -1, Frame::Identity()});
+  const Vec3 axes[3] = {Vec3::UnitZ(), Vec3::UnitY(), Vec3::UnitX()};
+  for (int i = 0; i < n; ++i) {
+    JointModel j;
+    j.name = "joint" + std::to_string(i);
+    j.type = JointType::revolute;
+    j.parent = i - 1;
+    j.placement = Frame::Translation(Vec3(0, 0, 0.1));
+    j.axis = axes[i % 3];
+    j.lower = -3;
+    j.upper = 3;
+    model.joints.push_back(j);
+    model.bodies.push_back({1.0, Vec3(0, 0, 0.05)});
+    model.links.push_back({"link" + std::to_string(i), i, Frame::Identity()});
+  }
+  finalize_model(model);
+  return model;
+}
+
+void BM_AgentCycleChain(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  const Model model = serial_chain(n);
+  const BodyPoint hand{n - 1, Vec3(0, 0, 0.1)};
+  const Controller controller = make_controller(model, hand, {}, {}, uniform_gains(model, 0.01, 0));
+  // Off the chain's straight line, well within its reach (0.1 (n + 1) m above the base).
+  const double reach = 0.1 * n;
+  const Vec3 target = Vec3(0.3 * reach, 0.2 * reach, 0.1 + 0.5 * reach);
+  run_cycles(state, model, controller, Eigen::VectorXd::Zero(n), target);
+  state.SetComplexityN(n);
+}
+BENCHMARK(BM_AgentCycleChain)->Name("BM_AgentCycle")->ArgName("chain")->Arg(8)->Arg(32)->Arg(128)
+    ->Complexity(benchmark::oN);
+
+}  // namespace
+}  // namespace jointly
+
+BENCHMARK_MAIN();
