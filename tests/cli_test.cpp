@@ -79,8 +79,13 @@ TEST_F(Cli, RobotQOverridesThePosture) {
   const CliResult r = run("robot --json --q " + q);
   ASSERT_EQ(r.status, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
-  for (const auto& joint : j["joints"])
-    if (joint["name"] == "CHEST_JOINT1") EXPECT_EQ(joint["q"].get<double>(), 0.5);
+  int found = 0;
+  for (const auto& joint : j["joints"]) {
+    if (joint["name"] != "CHEST_JOINT1") continue;
+    EXPECT_EQ(joint["q"].get<double>(), 0.5);
+    ++found;
+  }
+  EXPECT_EQ(found, 1);
 }
 
 TEST_F(Cli, ReachWritesTheEpisode) {

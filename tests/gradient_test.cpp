@@ -69,7 +69,9 @@ TEST_F(Hrp2Gradients, TargetGradientIsZeroOffTheHandPath) {
   sense(model, controller, Vec3(0.3, -0.2, 0.5), state);
   const std::vector<int> path = model.path_from_root(robot.hand.body);
   for (int i = 0; i < model.size(); ++i)
-    if (std::find(path.begin(), path.end(), i) == path.end()) EXPECT_EQ(state.agents.grad_target[i], 0.0) << model.joints[i].name;
+    if (std::find(path.begin(), path.end(), i) == path.end()) {
+      EXPECT_EQ(state.agents.grad_target[i], 0.0) << model.joints[i].name;
+    }
 }
 
 TEST_F(Hrp2Gradients, ZeroDistanceGivesZeroGradientNotNaN) {

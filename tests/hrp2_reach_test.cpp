@@ -38,7 +38,9 @@ void expect_valid_motion(const Episode& e, const std::vector<std::string>& faile
       const JointModel& j = model.joints[i];
       ASSERT_GE(r.q[i], j.lower) << j.name << " at cycle " << c;
       ASSERT_LE(r.q[i], j.upper) << j.name << " at cycle " << c;
-      if (c > 0) ASSERT_LE(std::abs(r.q[i] - e.trace[c - 1].q[i]), j.max_speed * period * (1 + 1e-9)) << j.name;
+      if (c > 0) {
+        ASSERT_LE(std::abs(r.q[i] - e.trace[c - 1].q[i]), j.max_speed * period * (1 + 1e-9)) << j.name;
+      }
     }
   }
   for (const std::string& name : failed) {

@@ -65,23 +65,29 @@ void restore(CycleState& s) {
   s.kinematics.sin_q = s.saved_sin;
 }
 
-bool legs_follow(const Model& model, const Controller& controller, CycleState& s) {
-  for (const FootHold& hold : controller.holds)
-    if (!restore_hold(model, s.kinematics, hold, s.saved_q, controller.period)) return false;
-  return true;
-}
-
-// Moves every agent by its step from the saved state and lets the legs follow; on failure the
-// saved state is back. With no hip-carrier moving, the legs have nothing to follow.
-bool try_steps(const Model& model, const Controller& controller, CycleState& s) {
+// Moves every agent by its step from the saved state and lets the legs follow. On failure the
+// saved state is back, and the answer says why. With no hip-carrier moving, the legs have nothing
+// to follow.
+HoldResult try_steps(const Model& model, const Controller& controller, CycleState& s) {
   restore(s);
   for (int i = 0; i < model.size(); ++i)
     if (s.agents.step[i] != 0) move_joint(model, s.kinematics, i, s.agents.step[i]);
   forward_kinematics(model, s.kinematics);
-  if (legs_follow(model, controller, s)) return true;
+  HoldResult all{true, true, 0.0};
+  for (const FootHold& hold : controller.holds) {
+    const HoldResult r = restore_hold(model, s.kinematics, hold, s.saved_q, controller.period);
+    all = {all.converged && r.converged, all.within_range && r.within_range, std::max(all.speed_ratio, r.speed_ratio)};
+    if (!r.converged || !r.within_range) break;
+  }
+  if (all.ok()) return all;
   restore(s);
   forward_kinematics(model, s.kinematics);
-  return false;
+  return all;
+}
+
+void scale_hip_steps(const Controller& controller, Eigen::VectorXd& step, double scale) {
+  for (Eigen::Index i = 0; i < step.size(); ++i)
+    if (controller.carries_hips[i]) step[i] *= scale;
 }
 
 }  // namespace
@@ -97,18 +103,24 @@ void step(const Model& model, const Controller& controller, CycleState& state) {
                      : 0.0;
   }
   save(state);
-  state.blocked = !try_steps(model, controller, state);
-  if (state.blocked) {
-    // A leg cannot follow the whole step: the agents that carry its hip take their steps one at
-    // a time, each kept only if the legs can follow it together with those kept before.
+  HoldResult legs = try_steps(model, controller, state);
+  state.blocked = !legs.ok();
+  if (legs.converged && legs.within_range && !legs.ok()) {
+    // Only too fast for a leg: the agents that carry its hip slow down to what it can follow.
+    constexpr double kMargin = 0.95;  // the leg's speed is not exactly linear in the step
+    scale_hip_steps(controller, a.step, kMargin / legs.speed_ratio);
+    legs = try_steps(model, controller, state);
+  }
+  if (!legs.ok()) {
+    // A leg cannot follow: the agents that carry its hip take their steps one at a time, each
+    // kept only if the legs can follow it together with those kept before.
     Eigen::VectorXd& wanted = state.wanted_step;
     wanted = a.step;
-    for (int i = 0; i < model.size(); ++i)
-      if (controller.carries_hips[i]) a.step[i] = 0;
+    scale_hip_steps(controller, a.step, 0.0);
     for (int i = 0; i < model.size(); ++i) {
       if (!controller.carries_hips[i] || wanted[i] == 0) continue;
       a.step[i] = wanted[i];
-      if (!try_steps(model, controller, state)) a.step[i] = 0;
+      if (!try_steps(model, controller, state).ok()) a.step[i] = 0;
     }
     try_steps(model, controller, state);
   }

@@ -1,7 +1,7 @@
 #include <jointly/core/hold.hpp>
 
 #include <Eigen/Cholesky>
-#include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 
 namespace jointly {
@@ -17,12 +17,15 @@ constexpr double kPositionTolerance = 1e-10;  // m
 constexpr double kRotationTolerance = 1e-10;  // rad
 constexpr double kDamping = 1e-12;            // keeps the solve defined at a straight knee
 
-// Error of the foot, in the world frame: translation, then rotation vector.
+// Error of the foot, in the world frame: translation, then rotation. The rotation error is the
+// axis times the sine of the angle (the skew part of the error rotation): the angle itself to
+// first order, which is all a Newton step needs, and no trigonometry.
 Twist foot_twist(const Model& model, const Data& data, const FootHold& hold) {
   const Frame foot = world_frame(model, data, hold.body) * hold.sole_offset;
-  const Eigen::AngleAxisd r(hold.world_pose.rotation * foot.rotation.transpose());
+  const Mat3 r = hold.world_pose.rotation * foot.rotation.transpose();
   Twist e;
-  e << hold.world_pose.translation - foot.translation, r.angle() * r.axis();
+  e << hold.world_pose.translation - foot.translation,
+      0.5 * Vec3(r(2, 1) - r(1, 2), r(0, 2) - r(2, 0), r(1, 0) - r(0, 1));
   return e;
 }
 
@@ -41,15 +44,16 @@ LegJacobian leg_jacobian(const Model& model, const Data& data, const FootHold& h
   return jac;
 }
 
-bool within_limits(const Model& model, const Data& data, const FootHold& hold,
-                   const Eigen::VectorXd& q_before, double period) {
+HoldResult judge(const Model& model, const Data& data, const FootHold& hold, const Eigen::VectorXd& q_before,
+                 double period) {
+  HoldResult r{true, true, 0.0};
   for (int j : hold.leg) {
     const JointModel& joint = model.joints[j];
     const double q = data.q[j];
-    const double reach = joint.max_speed * period * (1 + 1e-9);
-    if (q < joint.lower || q > joint.upper || std::abs(q - q_before[j]) > reach) return false;
+    r.within_range = r.within_range && q >= joint.lower && q <= joint.upper;
+    r.speed_ratio = std::max(r.speed_ratio, std::abs(q - q_before[j]) / (joint.max_speed * period));
   }
-  return true;
+  return r;
 }
 
 }  // namespace
@@ -59,14 +63,14 @@ HoldError hold_error(const Model& model, const Data& data, const FootHold& hold)
   return {e.head<3>().norm(), e.tail<3>().norm()};
 }
 
-bool restore_hold(const Model& model, Data& data, const FootHold& hold,
-                  const Eigen::VectorXd& q_before, double period) {
-  if (hold.leg.empty() || static_cast<int>(hold.leg.size()) > kMaxLegJoints) return false;
+HoldResult restore_hold(const Model& model, Data& data, const FootHold& hold,
+                        const Eigen::VectorXd& q_before, double period) {
+  if (hold.leg.empty() || static_cast<int>(hold.leg.size()) > kMaxLegJoints) return {};
   const int first = hold.leg.front(), last = model.joints[first].subtree_end;
   for (int iteration = 0; iteration < kMaxIterations; ++iteration) {
     const Twist e = foot_twist(model, data, hold);
     if (e.head<3>().norm() < kPositionTolerance && e.tail<3>().norm() < kRotationTolerance)
-      return within_limits(model, data, hold, q_before, period);
+      return judge(model, data, hold, q_before, period);
     const LegJacobian jac = leg_jacobian(model, data, hold);
     Eigen::Matrix<double, 6, 6> normal = jac * jac.transpose();
     normal.diagonal().array() += kDamping;
@@ -74,7 +78,7 @@ bool restore_hold(const Model& model, Data& data, const FootHold& hold,
     for (int c = 0; c < dq.size(); ++c) move_joint(model, data, hold.leg[c], dq[c]);
     forward_kinematics(model, data, first, last);
   }
-  return false;
+  return {};
 }
 
 }  // namespace jointly

@@ -40,6 +40,14 @@ void finalize_model(Model& model) {
     if (std::abs(j.axis.norm() - 1) > 1e-9)
       throw InputError("joint '" + j.name + "': axis is not a unit vector");
     j.subtree_end = i + 1;
+    j.axis_kind = JointModel::AxisKind::general;
+    j.axis_sign = 1;
+    for (int k = 0; k < 3; ++k)
+      if (std::abs(std::abs(j.axis[k]) - 1) < 1e-15 && j.axis.squaredNorm() - j.axis[k] * j.axis[k] == 0) {
+        j.axis_kind = static_cast<JointModel::AxisKind>(k);
+        j.axis_sign = j.axis[k] > 0 ? 1 : -1;
+      }
+    j.placement_is_translation = j.placement.rotation == Mat3::Identity();
   }
   // Depth-first order: a joint's subtree ends where the next joint hangs above it.
   for (int i = n - 1; i >= 0; --i) {
@@ -91,18 +99,44 @@ void move_joint(const Model& model, Data& data, int i, double dq) {
   data.sin_q[i] = ns * renorm;
 }
 
+namespace {
+
+// r * rotation(axis, q): about a coordinate axis only two columns of r mix.
+Mat3 times_rotation(const JointModel& j, const Mat3& r, double c, double s) {
+  using Axis = JointModel::AxisKind;
+  s *= j.axis_sign;
+  Mat3 out;
+  switch (j.axis_kind) {
+    case Axis::x: out << r.col(0), c * r.col(1) + s * r.col(2), c * r.col(2) - s * r.col(1); return out;
+    case Axis::y: out << c * r.col(0) - s * r.col(2), r.col(1), c * r.col(2) + s * r.col(0); return out;
+    case Axis::z: out << c * r.col(0) + s * r.col(1), c * r.col(1) - s * r.col(0), r.col(2); return out;
+    case Axis::general: break;
+  }
+  return r * axis_rotation(j.axis, c, s);
+}
+
+}  // namespace
+
 Frame joint_transform(const Model& model, const Data& data, int i) {
   const JointModel& j = model.joints[i];
   if (j.type == JointType::prismatic) return j.placement * Frame::Translation(j.axis * data.q[i]);
-  return j.placement * Frame{axis_rotation(j.axis, data.cos_q[i], data.sin_q[i]), Vec3::Zero()};
+  return {times_rotation(j, j.placement.rotation, data.cos_q[i], data.sin_q[i]), j.placement.translation};
 }
 
 void forward_kinematics(const Model& model, Data& data) { forward_kinematics(model, data, 0, model.size()); }
 
 void forward_kinematics(const Model& model, Data& data, int first, int last) {
   for (int i = first; i < last; ++i) {
+    const JointModel& j = model.joints[i];
+    const Frame& parent = world_frame(model, data, j.parent);
     data.parent_from_body[i] = joint_transform(model, data, i);
-    data.world_from_body[i] = world_frame(model, data, model.joints[i].parent) * data.parent_from_body[i];
+    Frame& world = data.world_from_body[i];
+    if (j.type == JointType::revolute && j.placement_is_translation) {
+      world.rotation = times_rotation(j, parent.rotation, data.cos_q[i], data.sin_q[i]);
+      world.translation = parent.act(j.placement.translation);
+    } else {
+      world = parent * data.parent_from_body[i];
+    }
   }
 }
 

@@ -16,9 +16,17 @@ struct HoldError {
 // How far the foot of `hold` is from where it is held, for the current frames.
 HoldError hold_error(const Model& model, const Data& data, const FootHold& hold);
 
-// Moves the leg so that the foot is back in place, updating the leg's frames. False when that
-// needs a joint outside its limits, or faster than its speed limit from q_before over `period`.
-bool restore_hold(const Model& model, Data& data, const FootHold& hold,
-                  const Eigen::VectorXd& q_before, double period);
+struct HoldResult {
+  bool converged = false;     // the foot is back in place (to 1e-10 m and rad)
+  bool within_range = false;  // every leg joint inside its position limits
+  double speed_ratio = 0;     // largest |q - q_before| / (speed limit x period) over the leg
+
+  bool ok() const { return converged && within_range && speed_ratio <= 1 + 1e-9; }
+};
+
+// Moves the leg so that the foot is back in place, updating the leg's frames, and says whether
+// the leg could do it within its limits from q_before over one `period`.
+HoldResult restore_hold(const Model& model, Data& data, const FootHold& hold,
+                        const Eigen::VectorXd& q_before, double period);
 
 }  // namespace jointly

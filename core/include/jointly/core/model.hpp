@@ -22,6 +22,11 @@ struct JointModel {
   double lower = 0, upper = 0;  // position limits (rad or m); +-inf for a continuous joint
   double max_speed = 3.0;       // rad/s or m/s
   int subtree_end = 0;          // joints [i, subtree_end) are joint i and all it carries
+  // Derived by finalize_model(), so that a cycle composes transforms with a few multiplications:
+  enum class AxisKind : unsigned char { x, y, z, general };
+  AxisKind axis_kind = AxisKind::general;  // the axis is +-x, +-y, +-z or anything else
+  double axis_sign = 1;                    // -1 for -x, -y, -z
+  bool placement_is_translation = false;   // the placement does not rotate
 };
 
 // Mass and centre of mass of a rigid body, in the body frame.
