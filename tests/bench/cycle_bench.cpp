@@ -75,13 +75,16 @@ const Robot& hrp2() {
 
 const Vec3 kHrp2Target(0.25, -0.15, 0.05);
 
-void BM_AgentCycleHrp2(benchmark::State& state) {
+void BM_AgentCycleHrp2(benchmark::State& state, Vec3 target) {
   const Robot& robot = hrp2();
   const Eigen::VectorXd& q0 = posture(robot, robot.start_posture);
   const Controller controller = stance_controller(robot, q0, robot.default_gains);
-  run_cycles(state, robot.model, controller, q0, kHrp2Target);
+  run_cycles(state, robot.model, controller, q0, target);
 }
-BENCHMARK(BM_AgentCycleHrp2)->Name("BM_AgentCycle/hrp2");
+// The paper's floor target: the legs bend, and the left leg often vetoes part of a step.
+BENCHMARK_CAPTURE(BM_AgentCycleHrp2, floor, kHrp2Target)->Name("BM_AgentCycle/hrp2");
+// A target at chest height: the same agents, the left leg's closure has less to veto.
+BENCHMARK_CAPTURE(BM_AgentCycleHrp2, chest, Vec3(0.3, -0.3, 0.8))->Name("BM_AgentCycle/hrp2_chest_target");
 
 void BM_AgentSenseHrp2(benchmark::State& state) {
   const Robot& robot = hrp2();
