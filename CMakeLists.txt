@@ -27,6 +27,8 @@ pkg_check_modules(URDFDOM REQUIRED IMPORTED_TARGET urdfdom)
 
 add_subdirectory(core)
 add_subdirectory(robots)
+add_subdirectory(fitness)
+add_subdirectory(evolve)
 add_subdirectory(runs)
 
 include(CTest)

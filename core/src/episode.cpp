@@ -35,7 +35,7 @@ void track_feet(const Model& model, const Controller& controller, const Data& da
 }  // namespace
 
 Episode run_episode(const Model& model, const Controller& controller, const Eigen::VectorXd& q0,
-                    const Vec3& target, const EpisodeOptions& options) {
+                    const Vec3& target, const EpisodeOptions& options, const CycleObserver& observe) {
   Episode e;
   CycleState state = make_cycle_state(model, q0);
   const SharedState& shared = state.agents.shared;
@@ -43,6 +43,7 @@ Episode run_episode(const Model& model, const Controller& controller, const Eige
   double distance_at_checkpoint = std::numeric_limits<double>::infinity();
   for (e.cycles = 0;; ++e.cycles) {
     sense(model, controller, target, state);
+    if (observe) observe(state);
     if (options.record) e.trace.push_back(record_of(state));
     track_feet(model, controller, state.kinematics, e);
     if (shared.balance) e.min_support_margin = std::min(e.min_support_margin, shared.support.edge_distance);

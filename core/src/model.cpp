@@ -104,15 +104,15 @@ namespace {
 // r * rotation(axis, q): about a coordinate axis only two columns of r mix.
 Mat3 times_rotation(const JointModel& j, const Mat3& r, double c, double s) {
   using Axis = JointModel::AxisKind;
+  if (j.axis_kind == Axis::general) return r * axis_rotation(j.axis, c, s);
   s *= j.axis_sign;
+  const int k = static_cast<int>(j.axis_kind);
+  const int a = (k + 1) % 3, b = (k + 2) % 3;  // the plane the rotation turns: (y, z), (z, x) or (x, y)
   Mat3 out;
-  switch (j.axis_kind) {
-    case Axis::x: out << r.col(0), c * r.col(1) + s * r.col(2), c * r.col(2) - s * r.col(1); return out;
-    case Axis::y: out << c * r.col(0) - s * r.col(2), r.col(1), c * r.col(2) + s * r.col(0); return out;
-    case Axis::z: out << c * r.col(0) + s * r.col(1), c * r.col(1) - s * r.col(0), r.col(2); return out;
-    case Axis::general: break;
-  }
-  return r * axis_rotation(j.axis, c, s);
+  out.col(k) = r.col(k);
+  out.col(a) = c * r.col(a) + s * r.col(b);
+  out.col(b) = c * r.col(b) - s * r.col(a);
+  return out;
 }
 
 }  // namespace
@@ -140,7 +140,7 @@ void forward_kinematics(const Model& model, Data& data, int first, int last) {
   }
 }
 
-Frame world_frame(const Model& model, const Data& data, int body) {
+const Frame& world_frame(const Model& model, const Data& data, int body) {
   return body < 0 ? model.world_from_root : data.world_from_body[body];
 }
 

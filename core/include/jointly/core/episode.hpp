@@ -5,6 +5,7 @@
 #include <jointly/core/controller.hpp>
 
 #include <Eigen/Core>
+#include <functional>
 #include <string_view>
 #include <vector>
 
@@ -43,7 +44,12 @@ struct Episode {
   std::vector<CycleRecord> trace;
 };
 
+// Called once per cycle with the state the agents have just sensed (before they step), and once
+// more for the final state: what measures a motion (fitness/metrics.hpp) looks at.
+using CycleObserver = std::function<void(const CycleState&)>;
+
 Episode run_episode(const Model& model, const Controller& controller, const Eigen::VectorXd& q0,
-                    const Vec3& target, const EpisodeOptions& options = {});
+                    const Vec3& target, const EpisodeOptions& options = {},
+                    const CycleObserver& observe = nullptr);
 
 }  // namespace jointly

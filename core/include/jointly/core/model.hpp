@@ -94,7 +94,7 @@ void forward_kinematics(const Model& model, Data& data);
 // The same for joints [first, last) only, whose parents' frames are current.
 void forward_kinematics(const Model& model, Data& data, int first, int last);
 // World frame of a body after forward_kinematics(); -1 is the root body.
-Frame world_frame(const Model& model, const Data& data, int body);
+const Frame& world_frame(const Model& model, const Data& data, int body);
 // World position of a body point after forward_kinematics().
 Vec3 world_point(const Model& model, const Data& data, const BodyPoint& p);
 // World frame of a named link after forward_kinematics().

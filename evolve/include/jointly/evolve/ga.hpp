@@ -1,0 +1,56 @@
+// A real-coded genetic algorithm: tournament selection, blend crossover (BLX-0.5), Gaussian
+// mutation, elitism. Its whole state is a value (GaState) that a checkpoint holds, so a resumed
+// run continues to exactly the result of an uninterrupted one. All random draws are made by the
+// calling thread, in a fixed order; only evaluation runs in parallel.
+#pragma once
+
+#include <jointly/evolve/problem.hpp>
+
+#include <cstdint>
+#include <random>
+#include <vector>
+
+namespace jointly {
+
+struct GaSettings {
+  int population = 24;
+  int generations = 30;
+  int tournament = 3;
+  int elites = 2;
+  double crossover_rate = 0.9;
+  double mutation_rate = 0.1;    // per gene
+  double mutation_sigma = 0.15;  // standard deviation, as a fraction of the gene range
+  long max_evaluations = 0;      // stop once this many were made; 0: no limit
+  int stall_generations = 0;     // stop after this many generations without a better champion; 0: never
+};
+
+struct GenerationRecord {
+  int generation = 0;
+  long evaluations = 0;
+  double best = 0;
+  double mean = 0;
+  Evaluation champion;
+};
+
+struct GaState {
+  int generation = 0;  // generations completed after the initial population
+  long evaluations = 0;
+  int stalled = 0;
+  std::mt19937_64 rng;
+  std::vector<Individual> population;  // evaluated, the champion first
+  std::vector<GenerationRecord> history;
+};
+
+// The initial population: the given seeds (e.g. the default gains) first, then uniform random
+// genes; evaluated.
+GaState ga_start(const GainProblem& problem, const GaSettings& settings, std::uint64_t seed,
+                 const std::vector<Genes>& seeds, int threads);
+bool ga_finished(const GaState& state, const GaSettings& settings);
+// One generation: selection, crossover, mutation, evaluation of the children, elitism.
+void ga_generation(const GainProblem& problem, const GaSettings& settings, GaState& state, int threads);
+
+Json ga_state_json(const GaState& state);
+GaState ga_state_from_json(const Json& json, const std::string& where);
+Json individual_json(const Individual& individual);
+
+}  // namespace jointly

@@ -1,0 +1,69 @@
+// Fitness of a set of gains on a scenario (lower is better).
+//
+// Each episode scores its metric (time in s, hand distance in m or energy in J) when the hand
+// reached the target, capped at kReachedCap; an episode that did not reach (fell, stalled, hit
+// the cycle limit) scores kMissPenalty + kMissPerMetre x its final distance in m. The fitness is
+// the mean score over the scenario's episodes, so with up to 1000 episodes any candidate that
+// reaches everywhere beats any candidate that misses once; among those that miss, fewer misses
+// and closer misses are better.
+#pragma once
+
+#include <jointly/fitness/metrics.hpp>
+#include <jointly/fitness/scenario.hpp>
+
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace jointly {
+
+enum class FitnessKind { time, distance, energy };
+
+inline constexpr double kReachedCap = 999.0;
+inline constexpr double kMissPenalty = 1e6;
+inline constexpr double kMissPerMetre = 1e3;
+
+FitnessKind fitness_kind(const std::string& name, const std::string& where);
+std::string_view fitness_name(FitnessKind kind);
+double metric_of(const MotionMetrics& m, FitnessKind kind);
+
+struct EpisodeResult {
+  Outcome outcome = Outcome::cycle_limit;
+  double final_distance = 0;
+  MotionMetrics metrics;
+};
+
+double episode_score(const EpisodeResult& result, FitnessKind kind);
+
+struct Evaluation {
+  double fitness = 0;  // mean episode score
+  double worst = 0;    // largest episode score
+  int episodes = 0;
+  int reached = 0;
+  MotionMetrics mean;  // every metric, averaged over all episodes
+};
+
+// Runs the scenario's episodes for given gains. Thread-safe: evaluate() only reads the evaluator.
+class Evaluator {
+ public:
+  Evaluator(const Robot& robot, Scenario scenario, FitnessKind kind);
+
+  const Robot& robot() const { return robot_; }
+  const Scenario& scenario() const { return scenario_; }
+  FitnessKind kind() const { return kind_; }
+
+  EpisodeResult run(const Gains& gains, const EpisodeSpec& episode) const;
+  Evaluation evaluate(const Gains& gains) const;
+
+ private:
+  const Robot& robot_;
+  Scenario scenario_;
+  FitnessKind kind_;
+  std::vector<EpisodeSpec> episodes_;
+  Eigen::VectorXd q0_;
+};
+
+Json metrics_json(const MotionMetrics& m);
+Json evaluation_json(const Evaluation& e, FitnessKind kind);
+
+}  // namespace jointly

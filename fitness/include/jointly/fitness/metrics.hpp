@@ -1,0 +1,50 @@
+// What a motion costs, measured while an episode runs.
+//
+//   time        s    simulated time to the end of the episode: cycles x period
+//   distance    m    length of the hand's path
+//   energy      J    positive mechanical work of the joints: against gravity, sum over cycles and
+//                    joints of |tau_i dq_i| with tau_i the gravity torque at joint i (trapezoidal
+//                    rule over the cycle), plus every increase of the bodies' kinetic energy
+//                    1/2 sum m_b |v_b|^2 (COM velocities over the cycle). Motors do not recover
+//                    what they give back, so decreases are not credited.
+//   smoothness  m^2/s^5  integrated squared hand jerk, sum |d^3 hand / dt^3|^2 dt (lower is smoother)
+#pragma once
+
+#include <jointly/core/episode.hpp>
+
+#include <vector>
+
+namespace jointly {
+
+struct MotionMetrics {
+  double time = 0;
+  double distance = 0;
+  double energy = 0;
+  double smoothness = 0;
+};
+
+inline constexpr double kGravity = 9.81;  // m/s^2, along -z of the world frame
+
+// Accumulates the metrics from the states an episode hands its observer.
+class MetricsRecorder {
+ public:
+  MetricsRecorder(const Model& model, double period);
+  void observe(const CycleState& state);
+  const MotionMetrics& metrics() const { return metrics_; }
+
+ private:
+  const Model& model_;
+  double period_;
+  int cycles_seen_ = 0;
+  MotionMetrics metrics_;
+  Eigen::VectorXd previous_q_, previous_torque_, torque_;
+  std::vector<Vec3> previous_coms_;
+  double previous_kinetic_ = 0;
+  Vec3 hands_[4];  // the last four hand positions, newest first
+};
+
+// Gravity torque at every joint: the derivative of the potential energy M g z_COM, from what each
+// agent knows of its subtree.
+void gravity_torques(const Model& model, const CycleState& state, Eigen::VectorXd& torque);
+
+}  // namespace jointly

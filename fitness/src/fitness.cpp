@@ -1,0 +1,81 @@
+#include <jointly/fitness/fitness.hpp>
+
+#include <jointly/core/error.hpp>
+
+#include <algorithm>
+
+namespace jointly {
+
+FitnessKind fitness_kind(const std::string& name, const std::string& where) {
+  if (name == "time") return FitnessKind::time;
+  if (name == "distance") return FitnessKind::distance;
+  if (name == "energy") return FitnessKind::energy;
+  throw InputError(where + ": unknown fitness '" + name + "' (time, distance or energy)");
+}
+
+std::string_view fitness_name(FitnessKind kind) {
+  switch (kind) {
+    case FitnessKind::time: return "time";
+    case FitnessKind::distance: return "distance";
+    case FitnessKind::energy: return "energy";
+  }
+  return "unknown";
+}
+
+double metric_of(const MotionMetrics& m, FitnessKind kind) {
+  switch (kind) {
+    case FitnessKind::time: return m.time;
+    case FitnessKind::distance: return m.distance;
+    case FitnessKind::energy: return m.energy;
+  }
+  return 0;
+}
+
+double episode_score(const EpisodeResult& r, FitnessKind kind) {
+  if (r.outcome == Outcome::reached) return std::min(metric_of(r.metrics, kind), kReachedCap);
+  return kMissPenalty + kMissPerMetre * r.final_distance;
+}
+
+Evaluator::Evaluator(const Robot& robot, Scenario scenario, FitnessKind kind)
+    : robot_(robot), scenario_(std::move(scenario)), kind_(kind), episodes_(scenario_episodes(robot, scenario_)),
+      q0_(posture(robot, scenario_.start_posture.empty() ? robot.start_posture : scenario_.start_posture,
+                  "scenario start_posture")) {}
+
+EpisodeResult Evaluator::run(const Gains& gains, const EpisodeSpec& episode) const {
+  const Controller controller = stance_controller(robot_, q0_, gains, episode.failed);
+  MetricsRecorder recorder(robot_.model, controller.period);
+  const Episode e = run_episode(robot_.model, controller, q0_, episode.target, scenario_.episode,
+                                [&recorder](const CycleState& s) { recorder.observe(s); });
+  return {e.outcome, e.final_distance, recorder.metrics()};
+}
+
+Evaluation Evaluator::evaluate(const Gains& gains) const {
+  Evaluation ev;
+  for (const EpisodeSpec& spec : episodes_) {
+    const EpisodeResult r = run(gains, spec);
+    const double score = episode_score(r, kind_);
+    ev.fitness += score;
+    ev.worst = std::max(ev.worst, score);
+    ev.reached += r.outcome == Outcome::reached;
+    ev.mean.time += r.metrics.time;
+    ev.mean.distance += r.metrics.distance;
+    ev.mean.energy += r.metrics.energy;
+    ev.mean.smoothness += r.metrics.smoothness;
+  }
+  ev.episodes = static_cast<int>(episodes_.size());
+  const double n = std::max(1, ev.episodes);
+  ev.fitness /= n;
+  ev.mean = {ev.mean.time / n, ev.mean.distance / n, ev.mean.energy / n, ev.mean.smoothness / n};
+  return ev;
+}
+
+Json metrics_json(const MotionMetrics& m) {
+  return {{"time_s", m.time}, {"distance_m", m.distance}, {"energy_J", m.energy}, {"smoothness", m.smoothness}};
+}
+
+Json evaluation_json(const Evaluation& e, FitnessKind kind) {
+  return {{"fitness", fitness_name(kind)}, {"value", e.fitness},  {"worst", e.worst},
+          {"episodes", e.episodes},       {"reached", e.reached}, {"metrics", metrics_json(e.mean)}};
+}
+
+}  // namespace jointly
