@@ -25,6 +25,7 @@ find_package(nlohmann_json 3.10 REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(URDFDOM REQUIRED IMPORTED_TARGET urdfdom)
 
+include(cmake/Embed.cmake)
 add_subdirectory(core)
 add_subdirectory(robots)
 add_subdirectory(fitness)

@@ -111,14 +111,15 @@ namespace {
 
 Json evaluation_state_json(const Evaluation& e) {
   return {{"fitness", e.fitness}, {"worst", e.worst}, {"episodes", e.episodes}, {"reached", e.reached},
-          {"metrics", metrics_json(e.mean)}};
+          {"metrics", metrics_json(e.mean)}, {"fitness_by_kind", e.fitness_by_kind}};
 }
 
 Evaluation evaluation_from_json(const Json& j) {
   const Json& m = j.at("metrics");
   return {j.at("fitness").get<double>(), j.at("worst").get<double>(), j.at("episodes").get<int>(), j.at("reached").get<int>(),
           {m.at("time_s").get<double>(), m.at("distance_m").get<double>(), m.at("energy_J").get<double>(),
-           m.at("smoothness").get<double>()}};
+           m.at("smoothness").get<double>()},
+          j.at("fitness_by_kind").get<std::array<double, 3>>()};
 }
 
 }  // namespace

@@ -56,6 +56,8 @@ Evaluation Evaluator::evaluate(const Gains& gains) const {
     const double score = episode_score(r, kind_);
     ev.fitness += score;
     ev.worst = std::max(ev.worst, score);
+    for (FitnessKind k : {FitnessKind::time, FitnessKind::distance, FitnessKind::energy})
+      ev.fitness_by_kind[static_cast<int>(k)] += episode_score(r, k);
     ev.reached += r.outcome == Outcome::reached;
     ev.mean.time += r.metrics.time;
     ev.mean.distance += r.metrics.distance;
@@ -65,6 +67,7 @@ Evaluation Evaluator::evaluate(const Gains& gains) const {
   ev.episodes = static_cast<int>(episodes_.size());
   const double n = std::max(1, ev.episodes);
   ev.fitness /= n;
+  for (double& f : ev.fitness_by_kind) f /= n;
   ev.mean = {ev.mean.time / n, ev.mean.distance / n, ev.mean.energy / n, ev.mean.smoothness / n};
   return ev;
 }

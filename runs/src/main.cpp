@@ -9,6 +9,8 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   jointly::add_robot_command(app);
   jointly::add_reach_command(app);
+  jointly::add_evolve_command(app);
+  jointly::add_compare_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::Success& e) {

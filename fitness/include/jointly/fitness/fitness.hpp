@@ -11,6 +11,7 @@
 #include <jointly/fitness/metrics.hpp>
 #include <jointly/fitness/scenario.hpp>
 
+#include <array>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -19,9 +20,9 @@ namespace jointly {
 
 enum class FitnessKind { time, distance, energy };
 
-inline constexpr double kReachedCap = 999.0;
-inline constexpr double kMissPenalty = 1e6;
-inline constexpr double kMissPerMetre = 1e3;
+inline constexpr double kReachedCap = 1e5;
+inline constexpr double kMissPenalty = 1e8;
+inline constexpr double kMissPerMetre = 1e5;
 
 FitnessKind fitness_kind(const std::string& name, const std::string& where);
 std::string_view fitness_name(FitnessKind kind);
@@ -36,11 +37,12 @@ struct EpisodeResult {
 double episode_score(const EpisodeResult& result, FitnessKind kind);
 
 struct Evaluation {
-  double fitness = 0;  // mean episode score
-  double worst = 0;    // largest episode score
+  double fitness = 0;  // mean episode score under the evaluator's fitness
+  double worst = 0;    // largest episode score under it
   int episodes = 0;
   int reached = 0;
   MotionMetrics mean;  // every metric, averaged over all episodes
+  std::array<double, 3> fitness_by_kind{};  // the mean score under time, distance and energy
 };
 
 // Runs the scenario's episodes for given gains. Thread-safe: evaluate() only reads the evaluator.

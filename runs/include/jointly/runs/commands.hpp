@@ -7,5 +7,7 @@ namespace jointly {
 
 void add_robot_command(CLI::App& app);
 void add_reach_command(CLI::App& app);
+void add_evolve_command(CLI::App& app);
+void add_compare_command(CLI::App& app);
 
 }  // namespace jointly

@@ -1,0 +1,114 @@
+// `jointly compare`: several gain sets under every metric on one scenario (by default the
+// held-out one that no preset trains on), as a table, JSON and CSV.
+#include "cli_common.hpp"
+
+#include <jointly/fitness/fitness.hpp>
+#include <jointly/runs/commands.hpp>
+#include <jointly/runs/output.hpp>
+
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include <filesystem>
+#include <iomanip>
+#include <iostream>
+#include <memory>
+#include <sstream>
+
+namespace jointly {
+
+std::string_view builtin_heldout_scenario();
+
+namespace {
+
+struct CompareCommand {
+  RobotOptions robot;
+  std::vector<std::string> gains_files;
+  std::string scenario_file;
+  std::string out;
+  int threads = 2;
+};
+
+struct Row {
+  std::string name;
+  Evaluation evaluation;
+};
+
+Json row_json(const Row& r) {
+  const Evaluation& e = r.evaluation;
+  return {{"name", r.name},
+          {"episodes", e.episodes},
+          {"reached", e.reached},
+          {"fitness", {{"time", e.fitness_by_kind[0]}, {"distance", e.fitness_by_kind[1]}, {"energy", e.fitness_by_kind[2]}}},
+          {"metrics", metrics_json(e.mean)}};
+}
+
+std::string csv(const std::vector<Row>& rows) {
+  std::ostringstream s;
+  s.precision(10);
+  s << "name,episodes,reached,fitness_time,fitness_distance,fitness_energy,time_s,distance_m,energy_J,smoothness\n";
+  for (const Row& r : rows) {
+    const Evaluation& e = r.evaluation;
+    s << r.name << ',' << e.episodes << ',' << e.reached << ',' << e.fitness_by_kind[0] << ',' << e.fitness_by_kind[1] << ','
+      << e.fitness_by_kind[2] << ',' << e.mean.time << ',' << e.mean.distance << ',' << e.mean.energy << ','
+      << e.mean.smoothness << '\n';
+  }
+  return s.str();
+}
+
+void print_table(const std::string& scenario, const std::vector<Row>& rows) {
+  std::cout << "scenario " << scenario << " (fitness: lower is better; a miss costs " << kMissPenalty << ")\n";
+  std::cout << std::left << std::setw(28) << "gains" << std::right << std::setw(9) << "reached" << std::setw(12)
+            << "f_time" << std::setw(12) << "f_dist" << std::setw(12) << "f_energy" << std::setw(9) << "time s"
+            << std::setw(9) << "dist m" << std::setw(10) << "energy J" << std::setw(12) << "jerk^2" << "\n";
+  for (const Row& r : rows) {
+    const Evaluation& e = r.evaluation;
+    std::cout << std::left << std::setw(28) << r.name << std::right << std::setw(6) << e.reached << "/" << std::setw(2)
+              << std::left << e.episodes << std::right << std::setprecision(4) << std::setw(12) << e.fitness_by_kind[0]
+              << std::setw(12) << e.fitness_by_kind[1] << std::setw(12) << e.fitness_by_kind[2] << std::fixed
+              << std::setprecision(2) << std::setw(9) << e.mean.time << std::setw(9) << e.mean.distance
+              << std::setw(10) << e.mean.energy << std::scientific << std::setprecision(2) << std::setw(12)
+              << e.mean.smoothness << std::defaultfloat << "\n";
+  }
+}
+
+void run(const CompareCommand& c) {
+  const Robot robot = load_robot(c.robot);
+  const Scenario scenario = c.scenario_file.empty()
+                                ? read_scenario(Json::parse(builtin_heldout_scenario()), "built-in held-out scenario")
+                                : load_scenario(c.scenario_file);
+  std::vector<Row> rows;
+  std::vector<Gains> gains;
+  for (const std::string& file : c.gains_files) {
+    rows.push_back({file, {}});
+    gains.push_back(file == "default" ? robot.default_gains : read_gains(robot, file));
+  }
+  const Evaluator evaluator(robot, scenario, FitnessKind::energy);  // every kind is reported
+  tbb::task_arena arena(c.threads);
+  arena.execute([&] {
+    tbb::parallel_for(std::size_t{0}, rows.size(), [&](std::size_t k) { rows[k].evaluation = evaluator.evaluate(gains[k]); });
+  });
+  if (!c.out.empty()) {
+    Json j = {{"scenario", scenario_json(scenario)}, {"rows", Json::array()}};
+    for (const Row& r : rows) j["rows"].push_back(row_json(r));
+    write_json_atomically(c.out, j);
+    write_file_atomically(std::filesystem::path(c.out).replace_extension(".csv").string(), csv(rows));
+  }
+  print_table(scenario.name, rows);
+}
+
+}  // namespace
+
+void add_compare_command(CLI::App& app) {
+  auto options = std::make_shared<CompareCommand>();
+  CLI::App* cmd = app.add_subcommand("compare", "Evaluate gain sets under every metric on a scenario");
+  add_robot_options(*cmd, options->robot);
+  cmd->add_option("gains", options->gains_files, "alpha.json / gains files, or 'default' for the profile's gains")
+      ->required();
+  cmd->add_option("--scenario", options->scenario_file, "scenario (JSON); default: the built-in held-out HRP-2 set");
+  cmd->add_option("--out", options->out, "write FILE.json and FILE.csv");
+  cmd->add_option("--threads", options->threads, "evaluation threads")->capture_default_str()->check(CLI::PositiveNumber);
+  cmd->callback([options] { run(*options); });
+}
+
+}  // namespace jointly

@@ -1,0 +1,23 @@
+// A progress line on stderr for long work: redrawn in place on a terminal, one line per update
+// otherwise (logs, CI).
+#pragma once
+
+#include <chrono>
+#include <string>
+
+namespace jointly {
+
+class ProgressBar {
+ public:
+  explicit ProgressBar(long total);
+  // `done` of `total` units finished; `detail` follows the bar.
+  void update(long done, const std::string& detail);
+  void finish();
+
+ private:
+  long total_;
+  bool terminal_;
+  std::chrono::steady_clock::time_point start_;
+};
+
+}  // namespace jointly
