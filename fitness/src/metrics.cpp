@@ -1,5 +1,6 @@
 #include <jointly/fitness/metrics.hpp>
 
+#include <algorithm>
 #include <cmath>
 
 namespace jointly {
@@ -15,18 +16,29 @@ void gravity_torques(const Model& model, const CycleState& state, Eigen::VectorX
   }
 }
 
+double positive_work_to_change_velocity(double mass, const Vec3& v1, const Vec3& v2) {
+  // A constant force takes the body from v1 to v2: v(s) = v1 + s d, power m d.v(s), s in [0, 1].
+  const Vec3 d = v2 - v1;
+  const double a = d.dot(v1), b = d.squaredNorm();
+  if (b == 0) return 0;
+  const double s0 = std::clamp(-a / b, 0.0, 1.0);  // where the power turns positive
+  return mass * (a * (1 - s0) + 0.5 * b * (1 - s0 * s0));
+}
+
 MetricsRecorder::MetricsRecorder(const Model& model, double period)
     : model_(model), period_(period), torque_(Eigen::VectorXd::Zero(model.size())),
-      previous_coms_(model.size()) {}
+      previous_coms_(model.size()), previous_velocities_(model.size(), Vec3::Zero()) {}
 
 void MetricsRecorder::observe(const CycleState& state) {
   const Data& d = state.kinematics;
   gravity_torques(model_, state, torque_);
-  double kinetic = 0;
+  double kinetic_work = 0;
   for (int b = 0; b < model_.size(); ++b) {
     const Vec3 com = d.world_from_body[b].act(model_.bodies[b].com);
-    if (cycles_seen_ > 0) kinetic += 0.5 * model_.bodies[b].mass * ((com - previous_coms_[b]) / period_).squaredNorm();
+    const Vec3 velocity = cycles_seen_ > 0 ? Vec3((com - previous_coms_[b]) / period_) : Vec3::Zero();
+    kinetic_work += positive_work_to_change_velocity(model_.bodies[b].mass, previous_velocities_[b], velocity);
     previous_coms_[b] = com;
+    previous_velocities_[b] = velocity;
   }
   for (int k = 3; k > 0; --k) hands_[k] = hands_[k - 1];
   hands_[0] = state.agents.shared.hand;
@@ -35,7 +47,7 @@ void MetricsRecorder::observe(const CycleState& state) {
     metrics_.distance += (hands_[0] - hands_[1]).norm();
     for (int i = 0; i < model_.size(); ++i)
       metrics_.energy += std::abs(0.5 * (torque_[i] + previous_torque_[i]) * (d.q[i] - previous_q_[i]));
-    metrics_.energy += std::max(0.0, kinetic - previous_kinetic_);
+    metrics_.energy += kinetic_work;
   }
   if (cycles_seen_ >= 3) {
     const Vec3 jerk = (hands_[0] - 3 * hands_[1] + 3 * hands_[2] - hands_[3]) / std::pow(period_, 3);
@@ -43,7 +55,6 @@ void MetricsRecorder::observe(const CycleState& state) {
   }
   previous_q_ = d.q;
   previous_torque_ = torque_;
-  previous_kinetic_ = kinetic;
   ++cycles_seen_;
 }
 

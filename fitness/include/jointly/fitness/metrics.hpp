@@ -2,11 +2,12 @@
 //
 //   time        s    simulated time to the end of the episode: cycles x period
 //   distance    m    length of the hand's path
-//   energy      J    positive mechanical work of the joints: against gravity, sum over cycles and
-//                    joints of |tau_i dq_i| with tau_i the gravity torque at joint i (trapezoidal
-//                    rule over the cycle), plus every increase of the bodies' kinetic energy
-//                    1/2 sum m_b |v_b|^2 (COM velocities over the cycle). Motors do not recover
-//                    what they give back, so decreases are not credited.
+//   energy      J    positive mechanical work of the joints. Against gravity: sum over cycles and
+//                    joints of |tau_i dq_i|, tau_i the gravity torque at joint i (trapezoidal rule
+//                    over the cycle). Kinetic: for every body and cycle, the positive work of a
+//                    constant force that changes its COM velocity from one cycle's to the next
+//                    (1/2 m v^2 from rest; 1/2 m v^2 again for a reversal v -> -v; nothing for
+//                    slowing down). Motors do not recover what they give back: nothing is credited.
 //   smoothness  m^2/s^5  integrated squared hand jerk, sum |d^3 hand / dt^3|^2 dt (lower is smoother)
 #pragma once
 
@@ -38,10 +39,12 @@ class MetricsRecorder {
   int cycles_seen_ = 0;
   MotionMetrics metrics_;
   Eigen::VectorXd previous_q_, previous_torque_, torque_;
-  std::vector<Vec3> previous_coms_;
-  double previous_kinetic_ = 0;
+  std::vector<Vec3> previous_coms_, previous_velocities_;
   Vec3 hands_[4];  // the last four hand positions, newest first
 };
+
+// The positive work a constant force does to take a body of `mass` from velocity v1 to v2.
+double positive_work_to_change_velocity(double mass, const Vec3& v1, const Vec3& v2);
 
 // Gravity torque at every joint: the derivative of the potential energy M g z_COM, from what each
 // agent knows of its subtree.

@@ -1,0 +1,106 @@
+// jointly evolve / compare / reach --alpha as a user runs them: reproducible bytes, exact resume,
+// alpha.json round trip, and every config error named.
+#include "support/cli_fixture.hpp"
+
+#include <nlohmann/json.hpp>
+
+namespace jointly {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::CliResult;
+
+class Evolve : public testing::CliFixture {
+ protected:
+  // The smoke preset, inlined so that the test does not depend on the working directory.
+  std::string smoke_config(const std::string& extra = "") const {
+    return file("smoke.json", R"({
+      "robot": "hrp2",
+      "scenario": {"targets": [[0.25, -0.15, 0.05], [0.3, -0.3, 0.8]], "max_cycles": 1500},
+      "fitness": "energy", "optimizer": {"name": "ga"},
+      "population": 8, "generations": 4, "seed": 3, "checkpoint_every": 2)" + extra + "}");
+  }
+  std::string evolve(const std::string& config, const std::string& out, const std::string& flags = "") const {
+    const CliResult r = run("evolve --config " + config + " --out " + (dir / out).string() + " " + flags);
+    EXPECT_EQ(r.status, 0) << r.err;
+    return slurp(dir / out / "alpha.json");
+  }
+};
+
+TEST_F(Evolve, OneAndTwoThreadsGiveTheSameBytes) {
+  const std::string config = smoke_config();
+  const std::string one = evolve(config, "one", "--threads 1"), two = evolve(config, "two", "--threads 2");
+  ASSERT_FALSE(one.empty());
+  EXPECT_EQ(one, two);
+  EXPECT_EQ(slurp(dir / "one" / "history.csv"), slurp(dir / "two" / "history.csv"));
+}
+
+TEST_F(Evolve, AResumedRunEndsWhereAnUninterruptedOneDoes) {
+  const std::string config = smoke_config();
+  const std::string whole = evolve(config, "whole");
+  const CliResult paused = run("evolve --config " + config + " --out " + (dir / "parts").string() + " --pause-after 1");
+  ASSERT_EQ(paused.status, 0) << paused.err;
+  EXPECT_FALSE(fs::exists(dir / "parts" / "alpha.json"));
+  EXPECT_TRUE(fs::exists(dir / "parts" / "checkpoint.json"));
+  EXPECT_EQ(evolve(config, "parts", "--resume --threads 1"), whole);
+}
+
+TEST_F(Evolve, ResumingWithAnotherSeedIsRefused) {
+  const std::string config = smoke_config();
+  ASSERT_EQ(run("evolve --config " + config + " --out " + (dir / "r").string() + " --pause-after 1").status, 0);
+  expect_rejected("evolve --config " + config + " --out " + (dir / "r").string() + " --resume --seed 9",
+                  {"checkpoint.json", "different config"});
+}
+
+TEST_F(Evolve, AlphaJsonRecordsTheRunAndDrivesReach) {
+  const auto alpha = nlohmann::json::parse(evolve(smoke_config(), "run"));
+  for (const char* key : {"fitness", "metrics", "seed", "config", "gains"}) EXPECT_TRUE(alpha.contains(key)) << key;
+  EXPECT_EQ(alpha["gains"].size(), 30u);
+  EXPECT_EQ(alpha["fitness"]["name"], "energy");
+  EXPECT_FALSE(alpha["config"].contains("threads"));
+  // Reload: the floor target's episode under these gains, run by `reach`, is one of the two
+  // episodes the champion was scored on; the scores' mean must match the export.
+  const std::string alpha_file = (dir / "run" / "alpha.json").string();
+  const CliResult floor = run("reach --target 0.25 -0.15 0.05 --max-cycles 1500 --json --alpha " + alpha_file);
+  ASSERT_EQ(floor.status, 0) << floor.err;
+  EXPECT_EQ(nlohmann::json::parse(floor.out)["outcome"], "reached");
+  const CliResult compared = run("compare " + alpha_file + " --scenario " +
+                                 file("s.json", R"({"targets": [[0.25, -0.15, 0.05], [0.3, -0.3, 0.8]], "max_cycles": 1500})") +
+                                 " --out " + (dir / "cmp.json").string());
+  ASSERT_EQ(compared.status, 0) << compared.err;
+  const auto table = nlohmann::json::parse(slurp(dir / "cmp.json"));
+  EXPECT_EQ(table["rows"][0]["fitness"]["energy"].get<double>(), alpha["fitness"]["value"].get<double>());
+  EXPECT_TRUE(fs::exists(dir / "cmp.csv"));
+}
+
+TEST_F(Evolve, CompareDefaultsToTheHeldOutScenario) {
+  const CliResult r = run("compare default");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("hrp2-heldout"), std::string::npos) << r.out;
+}
+
+TEST_F(Evolve, ConfigErrorsNameTheirKey) {
+  const std::string out = (dir / "never").string();
+  auto rejected = [&](const std::string& config, const std::vector<std::string>& mentions) {
+    expect_rejected("evolve --config " + file("bad.json", config) + " --out " + out, mentions);
+    EXPECT_FALSE(fs::exists(dir / "never" / "alpha.json"));
+  };
+  const std::string scenario = R"("scenario": {"targets": [[0.3, -0.3, 0.8]]})";
+  rejected("{", {"bad.json", "JSON"});
+  rejected(R"({"fitness": "energy"})", {"bad.json", "scenario", "missing"});
+  rejected(R"({)" + scenario + R"(, "fitness": "energy", "populaton": 8})", {"bad.json", "populaton", "unknown key"});
+  rejected(R"({)" + scenario + R"(, "fitness": "beauty"})", {"bad.json", "fitness", "beauty"});
+  rejected(R"({)" + scenario + R"(, "fitness": "energy", "population": "many"})", {"bad.json", "population", "integer"});
+  rejected(R"({)" + scenario + R"(, "fitness": "energy", "optimizer": {"name": "annealing"}})", {"optimizer.name", "annealing"});
+  rejected(R"({)" + scenario + R"(, "fitness": "energy", "optimizer": {"name": "ga", "mutation_rate": 2}})",
+           {"optimizer.mutation_rate"});
+  rejected(R"({)" + scenario + R"(, "fitness": "energy", "optimizer": {"name": "nlopt", "algorithm": "nope"}})",
+           {"optimizer.algorithm", "nope"});
+  rejected(R"({"scenario": {"targets": [[0.3, "x", 0.8]]}, "fitness": "energy"})", {"scenario.targets[0][1]"});
+  rejected(R"({"scenario": {"targets": [[0.3, -0.3, 0.8]], "failure_sets": [["KNEE"]]}, "fitness": "energy"})", {"KNEE"});
+  rejected(R"({"scenario": "missing.json", "fitness": "energy"})", {"missing.json"});
+  rejected(R"({)" + scenario + R"(, "fitness": "energy", "gene_bounds": [0, -4]})", {"gene_bounds"});
+}
+
+}  // namespace
+}  // namespace jointly

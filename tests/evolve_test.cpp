@@ -1,0 +1,93 @@
+// The GA on a small fixed-seed HRP-2 problem: elitism, convergence, determinism across thread
+// counts, and an exact round trip of its state through a checkpoint.
+#include <jointly/evolve/ga.hpp>
+#include <jointly/robots/robot.hpp>
+
+#include <gtest/gtest.h>
+
+namespace jointly {
+namespace {
+
+struct SmallProblem {
+  Robot robot = load_robot("hrp2");
+  Scenario scenario = [] {
+    Scenario s;
+    s.name = "test";
+    s.targets = {{0.25, -0.15, 0.05}, {0.3, -0.3, 0.8}};
+    s.episode.max_cycles = 1500;
+    return s;
+  }();
+  Evaluator evaluator{robot, scenario, FitnessKind::energy};
+  GainProblem problem{evaluator};
+  GaSettings settings = [] {
+    GaSettings g;
+    g.population = 8;
+    g.generations = 5;
+    return g;
+  }();
+};
+
+const SmallProblem& small() {
+  static const SmallProblem p;
+  return p;
+}
+
+GaState run_ga(int threads, int generations) {
+  const SmallProblem& p = small();
+  GaSettings settings = p.settings;
+  settings.generations = generations;
+  GaState s = ga_start(p.problem, settings, 7, {p.problem.genes(p.robot.default_gains)}, threads);
+  while (!ga_finished(s, settings)) ga_generation(p.problem, settings, s, threads);
+  return s;
+}
+
+TEST(Ga, ChampionNeverGetsWorseAndBeatsTheDefaultGains) {
+  const SmallProblem& p = small();
+  const GaState s = run_ga(2, 5);
+  ASSERT_EQ(s.history.size(), 6u);
+  for (std::size_t g = 1; g < s.history.size(); ++g) EXPECT_LE(s.history[g].best, s.history[g - 1].best) << "generation " << g;
+  // The default gains are in the first population, so the first champion is at least as good.
+  const double defaults = p.problem.evaluate(p.problem.genes(p.robot.default_gains)).fitness;
+  EXPECT_LE(s.history.front().best, defaults);
+  EXPECT_EQ(s.population.front().evaluation.reached, 2);
+  // Measured: the default gains cost 16.9 kJ over the two episodes (they chatter), this run's
+  // champion 286 J after five generations. The threshold leaves room for a different libm.
+  EXPECT_GT(defaults, 10000.0);
+  EXPECT_LT(s.population.front().evaluation.fitness, 400.0);
+  // The champion's recorded fitness is what its genes give.
+  EXPECT_EQ(p.problem.evaluate(s.population.front().genes).fitness, s.population.front().evaluation.fitness);
+}
+
+TEST(Ga, SameSeedSameResultForAnyThreadCount) {
+  const GaState one = run_ga(1, 3), two = run_ga(2, 3);
+  ASSERT_EQ(one.population.size(), two.population.size());
+  for (std::size_t k = 0; k < one.population.size(); ++k) {
+    EXPECT_EQ(one.population[k].genes, two.population[k].genes);
+    EXPECT_EQ(one.population[k].evaluation.fitness, two.population[k].evaluation.fitness);
+  }
+}
+
+TEST(Ga, CheckpointStateRoundTripsExactly) {
+  const SmallProblem& p = small();
+  GaState s = run_ga(2, 2);
+  GaState copy = ga_state_from_json(Json::parse(ga_state_json(s).dump()), "test");
+  EXPECT_EQ(ga_state_json(copy), ga_state_json(s));
+  // Both continue identically: the generator's state came through.
+  ga_generation(p.problem, p.settings, s, 2);
+  ga_generation(p.problem, p.settings, copy, 1);
+  EXPECT_EQ(ga_state_json(copy), ga_state_json(s));
+}
+
+TEST(Ga, GenesAndGainsConvertBothWays) {
+  const SmallProblem& p = small();
+  const Genes genes = p.problem.genes(p.robot.default_gains);
+  ASSERT_EQ(genes.size(), 2u * p.robot.model.size());
+  const Gains back = p.problem.gains(genes);
+  for (int i = 0; i < p.robot.model.size(); ++i) {
+    EXPECT_NEAR(back.alpha_target[i], p.robot.default_gains.alpha_target[i], 1e-15);
+    EXPECT_NEAR(back.alpha_com[i], p.robot.default_gains.alpha_com[i], 1e-15);
+  }
+}
+
+}  // namespace
+}  // namespace jointly

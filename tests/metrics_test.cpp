@@ -1,0 +1,131 @@
+// The motion metrics on a hand-computed case: a single pendulum turned at constant speed.
+#include <jointly/core/controller.hpp>
+#include <jointly/fitness/fitness.hpp>
+#include <jointly/fitness/metrics.hpp>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace jointly {
+namespace {
+
+constexpr double kMass = 2.0, kLength = 0.5, kPeriod = 0.005;
+
+// One revolute joint about y at the origin; a point mass kLength along x from it. Turning by +q
+// lowers the mass: z = -L sin q.
+Model pendulum() {
+  Model m;
+  m.name = "pendulum";
+  JointModel j;
+  j.name = "hinge";
+  j.axis = Vec3::UnitY();
+  j.lower = -3;
+  j.upper = 3;
+  m.joints.push_back(j);
+  m.bodies.push_back({kMass, Vec3(kLength, 0, 0)});
+  finalize_model(m);
+  return m;
+}
+
+// Feeds the recorder the states of a motion through the given joint angles.
+MotionMetrics measure(const Model& model, const std::vector<double>& angles) {
+  const Controller c = make_controller(model, {0, Vec3(kLength, 0, 0)}, {}, {}, uniform_gains(model, 0, 0), kPeriod);
+  MetricsRecorder recorder(model, kPeriod);
+  for (double q : angles) {
+    CycleState s = make_cycle_state(model, Eigen::VectorXd::Constant(1, q));
+    sense(model, c, Vec3::Zero(), s);
+    recorder.observe(s);
+  }
+  return recorder.metrics();
+}
+
+std::vector<double> sweep(double from, double to, int steps) {
+  std::vector<double> q;
+  for (int k = 0; k <= steps; ++k) q.push_back(from + (to - from) * k / steps);
+  return q;
+}
+
+TEST(Metrics, PendulumLoweredAtConstantSpeed) {
+  const Model model = pendulum();
+  const double theta = 1.0;
+  const int steps = 400;
+  const MotionMetrics m = measure(model, sweep(0, theta, steps));
+  const double delta = theta / steps, chord = 2 * kLength * std::sin(delta / 2);
+  EXPECT_NEAR(m.time, steps * kPeriod, 1e-12);
+  EXPECT_NEAR(m.distance, steps * chord, 1e-12);
+  // Work against gravity: |delta U| = m g L sin(theta). Kinetic: from rest to v = chord / period,
+  // 1/2 m v^2; then each cycle turns v by delta at the same speed, which a constant force does
+  // with positive work m v^2 (1 - cos delta) / 4 (and as much negative).
+  const double gravity_work = kMass * kGravity * kLength * std::sin(theta);
+  const double v2 = std::pow(chord / kPeriod, 2);
+  const double kinetic = 0.5 * kMass * v2 + (steps - 1) * 0.25 * kMass * v2 * (1 - std::cos(delta));
+  EXPECT_NEAR(m.energy, gravity_work + kinetic, 1e-6 * gravity_work);
+}
+
+TEST(Metrics, GoingBackCostsAgainInsteadOfGivingBack) {
+  const Model model = pendulum();
+  std::vector<double> there_and_back = sweep(0, 0.5, 200);
+  const std::vector<double> back = sweep(0.5, 0, 200);
+  there_and_back.insert(there_and_back.end(), back.begin() + 1, back.end());
+  const MotionMetrics one_way = measure(model, sweep(0, 0.5, 200));
+  const MotionMetrics both = measure(model, there_and_back);
+  // Lowering then lifting: the same gravity work twice; the reversal v -> -v costs 1/2 m v^2 again,
+  // as the start from rest did, and the turning cycles cost the same in both halves.
+  EXPECT_NEAR(both.energy, 2 * one_way.energy, 1e-6 * one_way.energy);
+  EXPECT_NEAR(both.distance, 2 * one_way.distance, 1e-12);
+}
+
+TEST(Metrics, SmoothnessIsZeroForAStraightLineAtConstantSpeed) {
+  // A prismatic joint along x moves the hand on a line at constant speed: no jerk at all.
+  Model m;
+  JointModel j;
+  j.name = "slide";
+  j.type = JointType::prismatic;
+  j.axis = Vec3::UnitX();
+  j.lower = -1;
+  j.upper = 1;
+  m.joints.push_back(j);
+  m.bodies.push_back({1.0, Vec3::Zero()});
+  finalize_model(m);
+  const Controller c = make_controller(m, {0, Vec3::Zero()}, {}, {}, uniform_gains(m, 0, 0), kPeriod);
+  MetricsRecorder recorder(m, kPeriod);
+  for (double q : sweep(0, 0.1, 50)) {
+    CycleState s = make_cycle_state(m, Eigen::VectorXd::Constant(1, q));
+    sense(m, c, Vec3::Zero(), s);
+    recorder.observe(s);
+  }
+  EXPECT_NEAR(recorder.metrics().smoothness, 0.0, 1e-6);
+  EXPECT_NEAR(recorder.metrics().distance, 0.1, 1e-12);
+  // Horizontal: no work against gravity; only the one acceleration from rest.
+  EXPECT_NEAR(recorder.metrics().energy, 0.5 * std::pow(0.1 / 50 / kPeriod, 2), 1e-12);
+}
+
+TEST(Metrics, PositiveWorkOfAVelocityChange) {
+  const Vec3 v(0.3, -0.4, 0);  // 0.5 m/s
+  EXPECT_NEAR(positive_work_to_change_velocity(2, Vec3::Zero(), v), 0.25, 1e-15);  // 1/2 m v^2
+  EXPECT_NEAR(positive_work_to_change_velocity(2, v, 2 * v), 0.75, 1e-15);          // the rise of 1/2 m v^2
+  EXPECT_EQ(positive_work_to_change_velocity(2, v, 0.5 * v), 0.0);                  // slowing down is free
+  EXPECT_NEAR(positive_work_to_change_velocity(2, v, -v), 0.25, 1e-15);             // through rest and back
+}
+
+TEST(Fitness, AMissAlwaysScoresWorseThanAnyReach) {
+  EpisodeResult reached{Outcome::reached, 0.005, {20.0, 50.0, 9e4, 0}};
+  EpisodeResult missed{Outcome::stalled, 0.011, {0.1, 0.1, 0.1, 0}};
+  for (FitnessKind k : {FitnessKind::time, FitnessKind::distance, FitnessKind::energy}) {
+    // Even a mean over 1000 episodes with a single miss is worse than the worst possible reach.
+    EXPECT_GT(episode_score(missed, k) / 1000, kReachedCap);
+    EXPECT_LE(episode_score(reached, k), kReachedCap);
+  }
+  EXPECT_EQ(episode_score(reached, FitnessKind::time), 20.0);
+  EXPECT_EQ(episode_score(reached, FitnessKind::distance), 50.0);
+  // Closer misses are better.
+  EpisodeResult closer = missed;
+  closer.final_distance = 0.02;
+  EpisodeResult farther = missed;
+  farther.final_distance = 0.2;
+  EXPECT_LT(episode_score(closer, FitnessKind::energy), episode_score(farther, FitnessKind::energy));
+}
+
+}  // namespace
+}  // namespace jointly
