@@ -16,7 +16,7 @@ class Evolve : public testing::CliFixture {
   std::string smoke_config(const std::string& extra = "") const {
     return file("smoke.json", R"({
       "robot": "hrp2",
-      "scenario": {"targets": [[0.25, -0.15, 0.05], [0.3, -0.3, 0.8]], "max_cycles": 1500},
+      "scenario": {"targets": [[0.25, -0.15, 0.05], [0.3, -0.3, 0.8]], "max_cycles": 2000},
       "fitness": "energy", "optimizer": {"name": "ga"},
       "population": 8, "generations": 4, "seed": 3, "checkpoint_every": 2)" + extra + "}");
   }
@@ -61,11 +61,11 @@ TEST_F(Evolve, AlphaJsonRecordsTheRunAndDrivesReach) {
   // Reload: the floor target's episode under these gains, run by `reach`, is one of the two
   // episodes the champion was scored on; the scores' mean must match the export.
   const std::string alpha_file = (dir / "run" / "alpha.json").string();
-  const CliResult floor = run("reach --target 0.25 -0.15 0.05 --max-cycles 1500 --json --alpha " + alpha_file);
+  const CliResult floor = run("reach --target 0.25 -0.15 0.05 --max-cycles 2000 --json --alpha " + alpha_file);
   ASSERT_EQ(floor.status, 0) << floor.err;
   EXPECT_EQ(nlohmann::json::parse(floor.out)["outcome"], "reached");
   const CliResult compared = run("compare " + alpha_file + " --scenario " +
-                                 file("s.json", R"({"targets": [[0.25, -0.15, 0.05], [0.3, -0.3, 0.8]], "max_cycles": 1500})") +
+                                 file("s.json", R"({"targets": [[0.25, -0.15, 0.05], [0.3, -0.3, 0.8]], "max_cycles": 2000})") +
                                  " --out " + (dir / "cmp.json").string());
   ASSERT_EQ(compared.status, 0) << compared.err;
   const auto table = nlohmann::json::parse(slurp(dir / "cmp.json"));

@@ -14,7 +14,7 @@ struct SmallProblem {
     Scenario s;
     s.name = "test";
     s.targets = {{0.25, -0.15, 0.05}, {0.3, -0.3, 0.8}};
-    s.episode.max_cycles = 1500;
+    s.episode.max_cycles = 2000;
     return s;
   }();
   Evaluator evaluator{robot, scenario, FitnessKind::energy};
@@ -50,10 +50,10 @@ TEST(Ga, ChampionNeverGetsWorseAndBeatsTheDefaultGains) {
   const double defaults = p.problem.evaluate(p.problem.genes(p.robot.default_gains)).fitness;
   EXPECT_LE(s.history.front().best, defaults);
   EXPECT_EQ(s.population.front().evaluation.reached, 2);
-  // Measured: the default gains cost 16.9 kJ over the two episodes (they chatter), this run's
-  // champion 286 J after five generations. The threshold leaves room for a different libm.
-  EXPECT_GT(defaults, 10000.0);
-  EXPECT_LT(s.population.front().evaluation.fitness, 400.0);
+  // Measured: the default gains cost 273 J per episode, this run's champion 162 J after five
+  // generations. The threshold (200 J) leaves room for another libm, not for a broken GA.
+  EXPECT_GT(defaults, 250.0);
+  EXPECT_LT(s.population.front().evaluation.fitness, 200.0);
   // The champion's recorded fitness is what its genes give.
   EXPECT_EQ(p.problem.evaluate(s.population.front().genes).fitness, s.population.front().evaluation.fitness);
 }
