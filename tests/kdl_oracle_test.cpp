@@ -3,6 +3,7 @@
 // the same urdfdom model (tests/support/kdl_tree) and always hangs from the URDF root link, so our
 // frames are expressed in that link's frame before they are compared.
 #include "support/kdl_tree.hpp"
+#include "support/random_posture.hpp"
 
 #include <jointly/core/error.hpp>
 #include <jointly/core/model.hpp>
@@ -28,18 +29,6 @@ namespace {
 
 constexpr double kTolerance = 1e-9;  // m, kg, and rotation matrix elements
 constexpr int kConfigurations = 50;
-
-// A configuration with every joint uniform within its limits; continuous joints in [-pi, pi].
-Eigen::VectorXd random_configuration(const Model& model, std::mt19937& rng) {
-  Eigen::VectorXd q(model.size());
-  for (int i = 0; i < model.size(); ++i) {
-    const JointModel& j = model.joints[i];
-    const double lo = std::isfinite(j.lower) ? j.lower : -std::numbers::pi;
-    const double hi = std::isfinite(j.upper) ? j.upper : std::numbers::pi;
-    q[i] = lo < hi ? std::uniform_real_distribution<double>(lo, hi)(rng) : lo;
-  }
-  return q;
-}
 
 std::map<std::string, double> by_joint_name(const Model& model, const Eigen::VectorXd& q) {
   std::map<std::string, double> named;
@@ -80,7 +69,7 @@ void expect_matches_kdl(const Model& model, const urdf::ModelInterface& urdf, un
   std::mt19937 rng(seed);
   for (int n = 0; n < kConfigurations; ++n) {
     SCOPED_TRACE("configuration " + std::to_string(n));
-    const Eigen::VectorXd q = random_configuration(model, rng);
+    const Eigen::VectorXd q = testing::random_posture(model, rng);
     const Data data = forward(model, q);
     const testing::KdlPose kdl = testing::kdl_fk_com(tree, by_joint_name(model, q));
     const Frame root_from_world = link_world_frame(model, data, *root_link).inverse();
@@ -144,7 +133,7 @@ TEST(KdlOracle, Hrp2RerootedAtFootMatchesUrdfRoot) {
   std::mt19937 rng(77u);
   for (int n = 0; n < kConfigurations; ++n) {
     SCOPED_TRACE("configuration " + std::to_string(n));
-    const Eigen::VectorXd q = random_configuration(body_rooted, rng);
+    const Eigen::VectorXd q = testing::random_posture(body_rooted, rng);
     Eigen::VectorXd q_foot(foot_rooted.size());
     for (int i = 0; i < body_rooted.size(); ++i) q_foot[index[i]] = q[i];
     const Data a = forward(body_rooted, q);

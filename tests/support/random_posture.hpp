@@ -4,7 +4,7 @@
 #include <jointly/core/model.hpp>
 
 #include <algorithm>
-#include <cmath>
+#include <numbers>
 #include <random>
 
 namespace jointly::testing {
@@ -12,8 +12,10 @@ namespace jointly::testing {
 inline Eigen::VectorXd random_posture(const Model& model, std::mt19937& rng) {
   Eigen::VectorXd q(model.size());
   for (int i = 0; i < model.size(); ++i) {
-    const double lo = std::max(model.joints[i].lower, -M_PI), hi = std::min(model.joints[i].upper, M_PI);
-    q[i] = std::uniform_real_distribution<double>(lo, hi)(rng);
+    // Continuous joints (infinite limits) within one turn.
+    const double lo = std::max(model.joints[i].lower, -std::numbers::pi);
+    const double hi = std::min(model.joints[i].upper, std::numbers::pi);
+    q[i] = lo < hi ? std::uniform_real_distribution<double>(lo, hi)(rng) : lo;
   }
   return q;
 }
