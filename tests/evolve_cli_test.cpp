@@ -73,6 +73,25 @@ TEST_F(Evolve, AlphaJsonRecordsTheRunAndDrivesReach) {
   EXPECT_TRUE(fs::exists(dir / "cmp.csv"));
 }
 
+TEST_F(Evolve, NloptWithAPolishGetsTheGasBudget) {
+  const std::string config = file("nlopt.json", R"({
+    "robot": "hrp2", "scenario": {"targets": [[0.3, -0.3, 0.8]]}, "fitness": "time",
+    "optimizer": {"name": "nlopt", "algorithm": "esch", "polish": "sbplx", "polish_evaluations": 5},
+    "population": 4, "generations": 2})");
+  const auto alpha = nlohmann::json::parse(evolve(config, "nl"));
+  EXPECT_EQ(alpha["fitness"]["reached"], 1);
+  // The GA's budget: 4 + 2 x (4 - 2 elites) = 8 evaluations, then at most 5 for the polish.
+  std::istringstream csv(slurp(dir / "nl" / "history.csv"));
+  std::vector<long> evaluations;
+  for (std::string line; std::getline(csv, line);)
+    if (!line.empty() && std::isdigit(static_cast<unsigned char>(line[0])))
+      evaluations.push_back(std::stol(line.substr(line.find(',') + 1)));
+  ASSERT_GE(evaluations.size(), 2u);
+  EXPECT_EQ(evaluations[evaluations.size() - 2], 8);
+  EXPECT_LE(evaluations.back(), 8 + 5);
+  EXPECT_GT(evaluations.back(), 8);
+}
+
 TEST_F(Evolve, CompareDefaultsToTheHeldOutScenario) {
   const CliResult r = run("compare default");
   ASSERT_EQ(r.status, 0) << r.err;

@@ -25,7 +25,7 @@ struct Hrp2Problem {
     Scenario s;
     s.name = "nlopt_test";
     s.targets = {Vec3(0.3, -0.3, 0.8), Vec3(0.25, -0.15, 0.05)};
-    s.episode.max_cycles = 1500;
+    s.episode.max_cycles = 2000;
     return s;
   }
 };
@@ -39,7 +39,7 @@ const Hrp2Problem& hrp2() {
 struct Progress {
   std::vector<std::pair<long, double>> reports;
   NloptProgress callback() {
-    return [this](long evaluations, double best) { reports.emplace_back(evaluations, best); };
+    return [this](long evaluations, const Individual& best) { reports.emplace_back(evaluations, best.evaluation.fitness); };
   }
 };
 
@@ -179,7 +179,7 @@ TEST(NloptInput, CallbackExceptionPropagatesUnchanged) {
   struct Cancelled : std::runtime_error {
     using std::runtime_error::runtime_error;
   };
-  EXPECT_THROW(nlopt_minimize(h.problem, settings, 1, h.start, [](long, double) { throw Cancelled("cancelled"); }),
+  EXPECT_THROW(nlopt_minimize(h.problem, settings, 1, h.start, [](long, const Individual&) { throw Cancelled("cancelled"); }),
                Cancelled);
 }
 

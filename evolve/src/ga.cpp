@@ -3,6 +3,7 @@
 #include <jointly/core/error.hpp>
 
 #include <algorithm>
+#include <cmath>
 #include <numeric>
 #include <sstream>
 

@@ -64,7 +64,7 @@ double objective(unsigned n, const double* x, double* /*grad: derivative-free*/,
       run.best = {std::move(genes), std::move(evaluation)};
       run.have_best = true;
     }
-    if (run.progress) run.progress(run.evaluations, run.best.evaluation.fitness);
+    if (run.progress) run.progress(run.evaluations, run.best);
     return std::isnan(fitness) ? HUGE_VAL : fitness;
   } catch (...) {
     run.error = std::current_exception();

@@ -126,27 +126,38 @@ class GaRun {
   GaState state_;
 };
 
+// A history row every `population` evaluations, so that NLopt's runs plot beside the GA's.
 Individual run_nlopt(const RunConfig& c, const GainProblem& problem, const Genes& start, std::vector<GenerationRecord>& history) {
   ProgressBar bar(c.nlopt.evaluations);
   const auto begin = std::chrono::steady_clock::now();
-  double best_so_far = 0;
-  auto progress = [&](long evaluations, double best) {
-    best_so_far = best;
-    if (evaluations % c.ga.population != 0) return;
+  auto progress = [&](long evaluations, const Individual& best) {
+    if (evaluations % c.ga.population != 0 && evaluations != c.nlopt.evaluations) return;
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
-    GenerationRecord r;
-    r.generation = static_cast<int>(evaluations / c.ga.population);
-    r.evaluations = evaluations;
-    r.best = r.mean = best;
-    history.push_back(r);
+    const double fitness = best.evaluation.fitness;
+    history.push_back({static_cast<int>(history.size()), evaluations, fitness, fitness, best.evaluation});
     std::ostringstream s;
-    s << "eval " << evaluations << " best " << best << " | " << static_cast<long>(evaluations / std::max(seconds, 1e-9)) << " eval/s";
+    s << "eval " << evaluations << " best " << fitness << " | " << static_cast<long>(evaluations / std::max(seconds, 1e-9))
+      << " eval/s";
     bar.update(evaluations, s.str());
   };
   Individual champion = nlopt_minimize(problem, c.nlopt, c.seed, start, progress);
   bar.finish();
-  for (GenerationRecord& r : history) r.champion = champion.evaluation;  // NLopt reports no population
   return champion;
+}
+
+// The local polish, as one more history row with the evaluations it really made.
+Individual polish(const RunConfig& c, const GainProblem& problem, const Individual& champion,
+                  std::vector<GenerationRecord>& history) {
+  long used = 0;
+  Individual polished = nlopt_polish(problem, champion, c.polish, c.polish_evaluations,
+                                     [&used](long evaluations, const Individual&) { used = evaluations; });
+  GenerationRecord r = history.back();
+  r.generation += 1;
+  r.evaluations += used;
+  r.best = r.mean = polished.evaluation.fitness;
+  r.champion = polished.evaluation;
+  history.push_back(r);
+  return polished;
 }
 
 void run(EvolveCommand cmd) {
@@ -177,15 +188,7 @@ void run(EvolveCommand cmd) {
   } else {
     champion = run_nlopt(c, problem, start, history);
   }
-  if (!c.polish.empty()) {
-    champion = nlopt_polish(problem, champion, c.polish, c.polish_evaluations);
-    GenerationRecord r = history.empty() ? GenerationRecord{} : history.back();
-    r.generation += 1;
-    r.evaluations += c.polish_evaluations;
-    r.best = champion.evaluation.fitness;
-    r.champion = champion.evaluation;
-    history.push_back(r);
-  }
+  if (!c.polish.empty()) champion = polish(c, problem, champion, history);
   write_file_atomically((dir / "history.csv").string(), history_csv(history));
   write_json_atomically((dir / "alpha.json").string(), alpha_json(robot, c, problem, champion));
   std::cout << "champion " << fitness_name(c.fitness) << " fitness " << champion.evaluation.fitness << " ("

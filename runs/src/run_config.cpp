@@ -2,6 +2,7 @@
 
 #include <jointly/core/error.hpp>
 
+#include <algorithm>
 #include <filesystem>
 
 namespace jointly {
@@ -77,7 +78,9 @@ RunConfig parse_run_config(const Json& json, const std::string& where, const std
   if (json.contains("optimizer")) read_optimizer(json["optimizer"], key_path(where, "optimizer"), c);
   if (json.contains("population")) c.ga.population = static_cast<int>(integer(json["population"], key_path(where, "population"), 2));
   if (json.contains("generations")) c.ga.generations = static_cast<int>(integer(json["generations"], key_path(where, "generations"), 0));
-  c.nlopt.evaluations = static_cast<long>(c.ga.population) * (c.ga.generations + 1);
+  // NLopt gets the GA's budget: the first population, then the children of every generation.
+  c.nlopt.evaluations = static_cast<long>(c.ga.population) +
+                        static_cast<long>(c.ga.generations) * std::max(0, c.ga.population - c.ga.elites);
   if (json.contains("gene_bounds")) {
     const Vec2 b = interval(json["gene_bounds"], key_path(where, "gene_bounds"));
     c.gene_min = b[0];

@@ -25,7 +25,7 @@ struct NloptSettings {
 
 // Called after every evaluation with the number made so far (1, 2, ...) and the best fitness so
 // far; on the thread that called the optimiser.
-using NloptProgress = std::function<void(long evaluations, double best)>;
+using NloptProgress = std::function<void(long evaluations, const Individual& best)>;
 
 // Minimises from `start` (e.g. the default gains' genes; clamped into the bounds). ESCH, CRS2 and
 // ISRES (NLopt 2.7) put the start in their initial population and evaluate it first, so the

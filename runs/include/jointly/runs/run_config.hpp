@@ -10,7 +10,8 @@
 //                 "max_evaluations": 0}
 //              | {"name": "nlopt", "algorithm": "esch" | "crs2" | "isres"},
 //                 plus for either: "polish": "bobyqa" | "sbplx", "polish_evaluations": N
-//   "population": 24, "generations": 30,          NLopt's budget is population x (generations + 1)
+//   "population": 24, "generations": 30,          NLopt gets the GA's budget of evaluations:
+//                                                 population + generations x (population - elites)
 //   "gene_bounds": [-4, 0],                       log10 of the smallest and largest gain
 //   "seed": 1, "threads": 2,
 //   "output": "out/energy",                       relative to the working directory
