@@ -11,11 +11,18 @@ Subtree own_body(const BodyMass& body, bool has_hand, const Vec3& hand_point) {
   return {has_hand, has_hand ? hand_point : Vec3::Zero(), body.mass, body.mass * body.com};
 }
 
+// The translation of i-1 T_i: the placement's, plus the slide of a prismatic joint.
+Vec3 joint_transform_translation(const Model& model, const Data& data, int i) {
+  const JointModel& j = model.joints[i];
+  return j.type == JointType::prismatic ? j.placement.act(j.axis * data.q[i]) : j.placement.translation;
+}
+
 }  // namespace
 
-Subtree Subtree::seen_from_parent(const Frame& parent_from_body) const {
-  return {has_hand, has_hand ? parent_from_body.act(hand) : Vec3::Zero(), mass,
-          parent_from_body.rotation * first_moment + mass * parent_from_body.translation};
+Subtree Subtree::seen_from_parent(const Model& model, const Data& data, int i) const {
+  const Vec3 offset = joint_transform_translation(model, data, i);
+  return {has_hand, has_hand ? Vec3(joint_rotate(model, data, i, hand) + offset) : Vec3::Zero(), mass,
+          joint_rotate(model, data, i, first_moment) + mass * offset};
 }
 
 void Subtree::add(const Subtree& child) {
@@ -43,7 +50,7 @@ void backward_sweep(const Model& model, const Data& data, const BodyPoint& hand,
   agents.root = own_body(model.root_body, hand.body < 0, hand.point);
   // Children come after their parent, so walking backwards hands every message over complete.
   for (int i = n - 1; i >= 0; --i) {
-    const Subtree message = agents.subtree[i].seen_from_parent(data.parent_from_body[i]);
+    const Subtree message = agents.subtree[i].seen_from_parent(model, data, i);
     const int parent = model.joints[i].parent;
     (parent >= 0 ? agents.subtree[parent] : agents.root).add(message);
   }
@@ -66,6 +73,11 @@ void share(const Model& model, const SupportPolygon& support, const Vec3& target
 
 void agent_gradients(const Model& model, const Data& data, AgentData& agents) {
   const SharedState& s = agents.shared;
+  // Eq. 2 divides by the distance; every agent divides by the same shared value, so once here.
+  const Vec3 toward_target = s.target_distance > kZeroDistance ? Vec3((s.hand - s.target) / s.target_distance) : Vec3::Zero();
+  const Vec2 toward_centre = s.balance && s.com_distance > kZeroDistance
+                                 ? Vec2((s.com.head<2>() - s.support_centre) / (s.com_distance * s.total_mass))
+                                 : Vec2::Zero();
   for (int i = 0; i < model.size(); ++i) {
     const JointModel& joint = model.joints[i];
     const Subtree& sub = agents.subtree[i];
@@ -78,12 +90,8 @@ void agent_gradients(const Model& model, const Data& data, AgentData& agents) {
                                       : Vec3(r * joint.axis);
     const Vec3 d_moment = revolute ? Vec3(r * joint.axis.cross(sub.first_moment))
                                    : Vec3(r * joint.axis * sub.mass);
-    agents.grad_target[i] =
-        s.target_distance > kZeroDistance ? (s.hand - s.target).dot(d_hand) / s.target_distance : 0.0;
-    const Vec2 com_offset = s.com.head<2>() - s.support_centre;
-    agents.grad_com[i] = s.balance && s.com_distance > kZeroDistance
-                             ? com_offset.dot(d_moment.head<2>() / s.total_mass) / s.com_distance
-                             : 0.0;
+    agents.grad_target[i] = toward_target.dot(d_hand);
+    agents.grad_com[i] = toward_centre.dot(d_moment.head<2>());
   }
 }
 

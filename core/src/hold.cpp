@@ -56,6 +56,16 @@ HoldResult judge(const Model& model, const Data& data, const FootHold& hold, con
   return r;
 }
 
+// Damped least squares, J^T (J J^T + lambda I)^-1 e: the Newton step where J is regular, still
+// defined where it is not. Written for any J so that the six-joint leg gets fixed-size code.
+template <class Jacobian>
+auto damped_step(const Jacobian& jac, const Twist& e) {
+  Eigen::Matrix<double, 6, 6> normal;
+  normal.noalias() = jac * jac.transpose();
+  normal.diagonal().array() += kDamping;
+  return (jac.transpose() * normal.llt().solve(e)).eval();
+}
+
 }  // namespace
 
 HoldError hold_error(const Model& model, const Data& data, const FootHold& hold) {
@@ -72,9 +82,7 @@ HoldResult restore_hold(const Model& model, Data& data, const FootHold& hold,
     if (e.head<3>().norm() < kPositionTolerance && e.tail<3>().norm() < kRotationTolerance)
       return judge(model, data, hold, q_before, period);
     const LegJacobian jac = leg_jacobian(model, data, hold);
-    Eigen::Matrix<double, 6, 6> normal = jac * jac.transpose();
-    normal.diagonal().array() += kDamping;
-    const LegStep dq = jac.transpose() * normal.ldlt().solve(e);
+    const LegStep dq = jac.cols() == 6 ? LegStep(damped_step(Eigen::Matrix<double, 6, 6>(jac), e)) : damped_step(jac, e);
     for (int c = 0; c < dq.size(); ++c) move_joint(model, data, hold.leg[c], dq[c]);
     forward_kinematics(model, data, first, last);
   }

@@ -66,7 +66,6 @@ Data make_data(const Model& model) {
   data.q = Eigen::VectorXd::Zero(n);
   data.cos_q = Eigen::VectorXd::Ones(n);
   data.sin_q = Eigen::VectorXd::Zero(n);
-  data.parent_from_body.resize(n);
   data.world_from_body.resize(n);
   return data;
 }
@@ -90,8 +89,8 @@ void move_joint(const Model& model, Data& data, int i, double dq) {
     return;
   }
   const double d2 = dq * dq;
-  const double cd = 1 - d2 / 2 * (1 - d2 / 12 * (1 - d2 / 30 * (1 - d2 / 56)));
-  const double sd = dq * (1 - d2 / 6 * (1 - d2 / 20 * (1 - d2 / 42 * (1 - d2 / 72))));
+  const double cd = 1 - d2 * (1.0 / 2) * (1 - d2 * (1.0 / 12) * (1 - d2 * (1.0 / 30) * (1 - d2 * (1.0 / 56))));
+  const double sd = dq * (1 - d2 * (1.0 / 6) * (1 - d2 * (1.0 / 20) * (1 - d2 * (1.0 / 42) * (1 - d2 * (1.0 / 72)))));
   const double c = data.cos_q[i], s = data.sin_q[i];
   double nc = c * cd - s * sd, ns = s * cd + c * sd;
   const double renorm = 1.5 - 0.5 * (nc * nc + ns * ns);  // one Newton step back to the unit circle
@@ -101,26 +100,70 @@ void move_joint(const Model& model, Data& data, int i, double dq) {
 
 namespace {
 
-// r * rotation(axis, q): about a coordinate axis only two columns of r mix.
-Mat3 times_rotation(const JointModel& j, const Mat3& r, double c, double s) {
-  using Axis = JointModel::AxisKind;
-  if (j.axis_kind == Axis::general) return r * axis_rotation(j.axis, c, s);
-  s *= j.axis_sign;
-  const int k = static_cast<int>(j.axis_kind);
-  const int a = (k + 1) % 3, b = (k + 2) % 3;  // the plane the rotation turns: (y, z), (z, x) or (x, y)
-  Mat3 out;
-  out.col(k) = r.col(k);
+// r * rotation about coordinate axis K: column K stays, the two others turn in their plane.
+template <int K>
+void turn_columns(const Mat3& r, double c, double s, Mat3& out) {
+  constexpr int a = (K + 1) % 3, b = (K + 2) % 3;
+  out.col(K) = r.col(K);
   out.col(a) = c * r.col(a) + s * r.col(b);
   out.col(b) = c * r.col(b) - s * r.col(a);
-  return out;
+}
+
+// out = r * rotation(axis, q).
+inline void times_rotation(const JointModel& j, const Mat3& r, double c, double s, Mat3& out) {
+  s *= j.axis_sign;
+  switch (j.axis_kind) {
+    case JointModel::AxisKind::x: turn_columns<0>(r, c, s, out); return;
+    case JointModel::AxisKind::y: turn_columns<1>(r, c, s, out); return;
+    case JointModel::AxisKind::z: turn_columns<2>(r, c, s, out); return;
+    case JointModel::AxisKind::general: out.noalias() = r * axis_rotation(j.axis, c, s); return;
+  }
+}
+
+// The joint's own transform, written into `local`.
+inline void local_transform(const JointModel& j, double q, double c, double s, Frame& local) {
+  if (j.type == JointType::prismatic) {
+    local.rotation = j.placement.rotation;
+    local.translation = j.placement.act(j.axis * q);
+  } else if (j.placement_is_translation && j.axis_kind != JointModel::AxisKind::general) {
+    // The elementary rotation itself: identity but for the turning plane.
+    const int k = static_cast<int>(j.axis_kind), a = (k + 1) % 3, b = (k + 2) % 3;
+    s *= j.axis_sign;
+    local.rotation.setIdentity();
+    local.rotation(a, a) = c;
+    local.rotation(b, b) = c;
+    local.rotation(b, a) = s;
+    local.rotation(a, b) = -s;
+    local.translation = j.placement.translation;
+  } else {
+    times_rotation(j, j.placement.rotation, c, s, local.rotation);
+    local.translation = j.placement.translation;
+  }
 }
 
 }  // namespace
 
-Frame joint_transform(const Model& model, const Data& data, int i) {
+Vec3 joint_rotate(const Model& model, const Data& data, int i, const Vec3& v) {
   const JointModel& j = model.joints[i];
-  if (j.type == JointType::prismatic) return j.placement * Frame::Translation(j.axis * data.q[i]);
-  return {times_rotation(j, j.placement.rotation, data.cos_q[i], data.sin_q[i]), j.placement.translation};
+  const double c = data.cos_q[i], s = j.axis_sign * data.sin_q[i];
+  Vec3 turned;
+  if (j.type == JointType::prismatic) {
+    turned = v;
+  } else {
+    switch (j.axis_kind) {  // rotation about x, y or z: two coordinates turn
+      case JointModel::AxisKind::x: turned = {v.x(), c * v.y() - s * v.z(), s * v.y() + c * v.z()}; break;
+      case JointModel::AxisKind::y: turned = {c * v.x() + s * v.z(), v.y(), c * v.z() - s * v.x()}; break;
+      case JointModel::AxisKind::z: turned = {c * v.x() - s * v.y(), s * v.x() + c * v.y(), v.z()}; break;
+      case JointModel::AxisKind::general: turned = axis_rotation(j.axis, c, s) * v; break;
+    }
+  }
+  return j.placement_is_translation ? turned : Vec3(j.placement.rotation * turned);
+}
+
+Frame joint_transform(const Model& model, const Data& data, int i) {
+  Frame local;
+  local_transform(model.joints[i], data.q[i], data.cos_q[i], data.sin_q[i], local);
+  return local;
 }
 
 void forward_kinematics(const Model& model, Data& data) { forward_kinematics(model, data, 0, model.size()); }
@@ -129,13 +172,17 @@ void forward_kinematics(const Model& model, Data& data, int first, int last) {
   for (int i = first; i < last; ++i) {
     const JointModel& j = model.joints[i];
     const Frame& parent = world_frame(model, data, j.parent);
-    data.parent_from_body[i] = joint_transform(model, data, i);
     Frame& world = data.world_from_body[i];
     if (j.type == JointType::revolute && j.placement_is_translation) {
-      world.rotation = times_rotation(j, parent.rotation, data.cos_q[i], data.sin_q[i]);
-      world.translation = parent.act(j.placement.translation);
+      times_rotation(j, parent.rotation, data.cos_q[i], data.sin_q[i], world.rotation);
+      world.translation.noalias() = parent.rotation * j.placement.translation;
+      world.translation += parent.translation;
     } else {
-      world = parent * data.parent_from_body[i];
+      Frame local;
+      local_transform(j, data.q[i], data.cos_q[i], data.sin_q[i], local);
+      world.rotation.noalias() = parent.rotation * local.rotation;
+      world.translation.noalias() = parent.rotation * local.translation;
+      world.translation += parent.translation;
     }
   }
 }

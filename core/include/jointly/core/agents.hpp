@@ -28,7 +28,8 @@ struct Subtree {
   double mass = 0;
   Vec3 first_moment = Vec3::Zero();  // sum of m_k c_k
 
-  Subtree seen_from_parent(const Frame& parent_from_body) const;
+  // Agent i's message: its subtree in its parent's frame, through its own transform i-1 T_i.
+  Subtree seen_from_parent(const Model& model, const Data& data, int i) const;
   void add(const Subtree& child);
 };
 

@@ -71,7 +71,6 @@ struct Model {
 struct Data {
   Eigen::VectorXd q;
   Eigen::VectorXd cos_q, sin_q;        // kept with q so that a cycle needs no trigonometry
-  std::vector<Frame> parent_from_body; // each agent's own transform, i-1 T_i
   std::vector<Frame> world_from_body;  // 0 T_i, handed down the tree
 };
 
@@ -86,8 +85,12 @@ void set_configuration(const Model& model, Data& data, const Eigen::VectorXd& q)
 // Moves joint i by dq; the cached cosine and sine follow by angle addition.
 void move_joint(const Model& model, Data& data, int i, double dq);
 
-// The transform a joint contributes at its current position: placement * motion(q_i).
+// The transform a joint contributes at its current position, i-1 T_i = placement * motion(q_i):
+// what agent i computes from its own q_i alone.
 Frame joint_transform(const Model& model, const Data& data, int i);
+// The rotation part of joint_transform applied to v: a direction or moment of body i seen from
+// its parent, with a few multiplications.
+Vec3 joint_rotate(const Model& model, const Data& data, int i, const Vec3& v);
 
 // World frame of every body from the current q (the forward sweep of the agents, run on its own).
 void forward_kinematics(const Model& model, Data& data);
