@@ -24,9 +24,11 @@ Controller make_controller(const Model& model, BodyPoint hand, SupportPolygon su
   c.locked.assign(model.size(), 0);
   c.held.assign(model.size(), 0);
   c.carries_hips.assign(model.size(), 0);
-  for (const FootHold& h : c.holds) {
+  for (FootHold& h : c.holds) {
     for (int j : h.leg) c.held[j] = 1;
-    for (int j = model.joints[h.leg.front()].parent; j >= 0; j = model.joints[j].parent) c.carries_hips[j] = 1;
+    const int hip = model.joints[h.leg.front()].parent;
+    h.hips = hip >= 0 ? model.path_from_root(hip) : std::vector<int>{};
+    for (int j : h.hips) c.carries_hips[j] = 1;
   }
   c.period = period;
   return c;
@@ -105,10 +107,8 @@ void step(const Model& model, const Controller& controller, CycleState& state) {
   save(state);
   HoldResult legs = try_steps(model, controller, state);
   state.blocked = !legs.ok();
-  if (legs.converged && legs.within_range && !legs.ok()) {
-    // Only too fast for a leg: the agents that carry its hip slow down to what it can follow.
-    constexpr double kMargin = 0.95;  // the leg's speed is not exactly linear in the step
-    scale_hip_steps(controller, a.step, kMargin / legs.speed_ratio);
+  if (!legs.ok()) {
+    for (const FootHold& hold : controller.holds) fit_hip_step(model, state.kinematics, hold, controller.period, a.step);
     legs = try_steps(model, controller, state);
   }
   if (!legs.ok()) {

@@ -29,11 +29,12 @@ Twist foot_twist(const Model& model, const Data& data, const FootHold& hold) {
   return e;
 }
 
-LegJacobian leg_jacobian(const Model& model, const Data& data, const FootHold& hold) {
+// How the foot moves per unit motion of each joint in `joints` (world frame: linear, angular).
+LegJacobian foot_jacobian(const Model& model, const Data& data, const FootHold& hold, const std::vector<int>& joints) {
   const Vec3 foot = (world_frame(model, data, hold.body) * hold.sole_offset).translation;
-  LegJacobian jac(6, static_cast<int>(hold.leg.size()));
+  LegJacobian jac(6, static_cast<int>(joints.size()));
   for (int c = 0; c < jac.cols(); ++c) {
-    const int j = hold.leg[c];
+    const int j = joints[c];
     const Frame& f = data.world_from_body[j];
     const Vec3 w = f.rotation * model.joints[j].axis;
     if (model.joints[j].type == JointType::revolute)
@@ -42,6 +43,10 @@ LegJacobian leg_jacobian(const Model& model, const Data& data, const FootHold& h
       jac.col(c) << w, Vec3::Zero();
   }
   return jac;
+}
+
+LegJacobian leg_jacobian(const Model& model, const Data& data, const FootHold& hold) {
+  return foot_jacobian(model, data, hold, hold.leg);
 }
 
 HoldResult judge(const Model& model, const Data& data, const FootHold& hold, const Eigen::VectorXd& q_before,
@@ -66,7 +71,63 @@ auto damped_step(const Jacobian& jac, const Twist& e) {
   return (jac.transpose() * normal.llt().solve(e)).eval();
 }
 
+using LegResponse = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::ColMajor, kMaxLegJoints, kMaxLegJoints>;
+using HipStep = Eigen::Matrix<double, Eigen::Dynamic, 1, Eigen::ColMajor, kMaxLegJoints, 1>;
+
+// R = -J_leg^+ J_hip: the leg's joint motion per unit motion of each hip carrier.
+LegResponse leg_response(const Model& model, const Data& data, const FootHold& hold) {
+  const LegJacobian leg = leg_jacobian(model, data, hold);
+  const LegJacobian hips = foot_jacobian(model, data, hold, hold.hips);
+  Eigen::Matrix<double, 6, 6> normal;
+  normal.noalias() = leg * leg.transpose();
+  normal.diagonal().array() += kDamping;
+  const LegJacobian solved = normal.llt().solve(hips);
+  return -(leg.transpose() * solved);
+}
+
 }  // namespace
+
+void fit_hip_step(const Model& model, const Data& data, const FootHold& hold, double period, Eigen::VectorXd& step) {
+  const int legs = static_cast<int>(hold.leg.size()), hips = static_cast<int>(hold.hips.size());
+  if (legs == 0 || hips == 0 || legs > kMaxLegJoints || hips > kMaxLegJoints) return;
+  const LegResponse response = leg_response(model, data, hold);
+  HipStep d(hips);
+  for (int c = 0; c < hips; ++c) d[c] = step[hold.hips[c]];
+  // Every joint, in the leg and among the hip carriers, may move within its limits and its speed;
+  // zero motion is always allowed. Alternating projections onto these sets (the leg's through R,
+  // the carriers' directly) until the step fits them all.
+  constexpr double kSpeedShare = 0.98, kLimitMargin = 1e-9;  // room for what the first order misses
+  auto allowed = [&](int joint_index, double share, double& low, double& high) {
+    const JointModel& joint = model.joints[joint_index];
+    const double q = data.q[joint_index], reach = share * joint.max_speed * period;
+    low = std::min(0.0, std::max(joint.lower + kLimitMargin - q, -reach));
+    high = std::max(0.0, std::min(joint.upper - kLimitMargin - q, reach));
+  };
+  constexpr int kSweeps = 8;
+  for (int sweep = 0; sweep < kSweeps; ++sweep) {
+    bool moved = false;
+    for (int c = 0; c < hips; ++c) {
+      double low, high;
+      allowed(hold.hips[c], 1.0, low, high);
+      d[c] = std::clamp(d[c], low, high);
+    }
+    for (int r = 0; r < legs; ++r) {
+      double low, high;
+      allowed(hold.leg[r], kSpeedShare, low, high);
+      const auto row = response.row(r);
+      const double asked = row.dot(d), norm2 = row.squaredNorm();
+      if (norm2 == 0 || (asked >= low && asked <= high)) continue;
+      d += ((asked < low ? low : high) - asked) / norm2 * row.transpose();  // onto the nearest allowed step
+      moved = true;
+    }
+    if (!moved) break;
+  }
+  for (int c = 0; c < hips; ++c) {
+    double low, high;
+    allowed(hold.hips[c], 1.0, low, high);
+    step[hold.hips[c]] = std::clamp(d[c], low, high);  // the carriers' own limits come last: always kept
+  }
+}
 
 HoldError hold_error(const Model& model, const Data& data, const FootHold& hold) {
   const Twist e = foot_twist(model, data, hold);

@@ -271,7 +271,7 @@ Controller stance_controller(const Robot& robot, const Eigen::VectorXd& q0, Gain
       for (double y : {sole.y_range[0], sole.y_range[1]}) corners.push_back(world_sole.act(Vec3(x, y, 0)).head<2>());
     if (k == 0) continue;  // the root foot is the fixed base of the tree
     const LinkFrame& link = *model.find_link(sole.link);
-    FootHold hold{sole.link, {}, link.body, link.offset * Frame::Translation(sole.origin), world_sole};
+    FootHold hold{sole.link, {}, {}, link.body, link.offset * Frame::Translation(sole.origin), world_sole};
     if (link.body >= 0)
       for (int j : model.path_from_root(link.body))
         if (std::find(hand_path.begin(), hand_path.end(), j) == hand_path.end()) hold.leg.push_back(j);

@@ -26,6 +26,7 @@ Gains uniform_gains(const Model& model, double alpha_target, double alpha_com);
 struct FootHold {
   std::string link;
   std::vector<int> leg;   // joints from the hip side to the foot
+  std::vector<int> hips;  // derived by make_controller(): the joints from the root to the leg
   int body = -1;          // the body the foot belongs to
   Frame sole_offset;      // the held frame, in that body's frame
   Frame world_pose;       // where it is held
@@ -62,8 +63,9 @@ CycleState make_cycle_state(const Model& model, const Eigen::VectorXd& q);
 void sense(const Model& model, const Controller& controller, const Vec3& target, CycleState& state);
 
 // Eq. 4 for every free agent, bounded by its speed and position limits, then the legs' closure.
-// If a leg cannot follow (its limits or its speed), the agents that carry its hip keep only the
-// steps it can follow; the others move on. Leaves the frames current.
+// If a leg cannot follow (its limits or its speed), the agents that carry its hip fit their steps
+// to what it can follow (fit_hip_step), and failing that keep only the steps it follows one by
+// one; the others move on. Leaves the frames current.
 void step(const Model& model, const Controller& controller, CycleState& state);
 
 // sense() then step().

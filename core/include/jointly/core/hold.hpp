@@ -24,6 +24,14 @@ struct HoldResult {
   bool ok() const { return converged && within_range && speed_ratio <= 1 + 1e-9; }
 };
 
+// Fits the hip carriers' part of a step to what the leg can follow. To first order a step dq_hip
+// of the joints between the root and the hip (hold.hips) asks the leg for dq_leg = R dq_hip,
+// R = -J_leg^+ J_hip, where J_hip is how the foot would move with the leg rigid. The step is
+// projected, as little as it takes, onto the steps whose dq_leg keeps every leg joint inside its
+// limits and its speed limit; the other agents' steps are left alone.
+void fit_hip_step(const Model& model, const Data& data, const FootHold& hold, double period,
+                  Eigen::VectorXd& step);
+
 // Moves the leg so that the foot is back in place, updating the leg's frames, and says whether
 // the leg could do it within its limits from q_before over one `period`.
 HoldResult restore_hold(const Model& model, Data& data, const FootHold& hold,
