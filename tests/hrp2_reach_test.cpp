@@ -60,15 +60,12 @@ TEST(Hrp2Reach, ThePapersFloorTarget) {
   expect_valid_motion(e);
 }
 
-// A grid over the reachable workspace in front of the right arm, from the floor to above the
-// head. The two far floor corners (x = 0.45, z = 0.05, y <= -0.2) are left out: with the feet
-// fixed the agents stall 4 to 10 cm short there (see the README).
+// A grid over the workspace in front of the right arm, from the floor to above the head.
 std::vector<Vec3> workspace_targets() {
   std::vector<Vec3> targets;
   for (double x : {0.15, 0.3, 0.45})
     for (double y : {-0.45, -0.2, 0.05})
-      for (double z : {0.05, 0.35, 0.7, 1.0})
-        if (!(x == 0.45 && z == 0.05 && y <= -0.2)) targets.emplace_back(x, y, z);
+      for (double z : {0.05, 0.35, 0.7, 1.0}) targets.emplace_back(x, y, z);
   return targets;
 }
 
