@@ -9,6 +9,14 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 
+# Link-time optimisation in Release: the cycle's small functions (move_joint, the sweeps, the leg's
+# closure) live in different files and are worth inlining across them.
+include(CheckIPOSupported)
+check_ipo_supported(RESULT ipo_supported OUTPUT ipo_message)
+if(ipo_supported AND CMAKE_BUILD_TYPE STREQUAL "Release")
+  set(CMAKE_INTERPROCEDURAL_OPTIMIZATION ON)
+endif()
+
 option(JOINTLY_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(JOINTLY_BENCHMARKS "Build the Google Benchmark programs" ON)
 if(JOINTLY_SANITIZE)

@@ -6,9 +6,9 @@
 //                           (eq. 4, forward sweep, the left leg's closure).
 //   BM_AgentSense/hrp2      sense() alone, on fixed frames: the backward sweep and the gradients.
 //   BM_AgentForward/hrp2    forward_kinematics() alone: the agents' forward sweep.
-//   BM_KdlTreeFkCom/hrp2    tests/support kdl_fk_com() on the KDL tree of the same URDF: every
-//                           segment's frame and the whole-body COM (it also fills a std::map of
-//                           frames by link name, as the test oracle does).
+//   BM_KdlTreeFkCom/hrp2    KDL on the KDL tree of the same URDF (tests/support KdlFlatTree):
+//                           every segment's frame and the whole-body COM, segments laid out flat
+//                           parents first, joint positions by index, nothing allocated.
 //   BM_AgentCycle/chain:N   control_cycle() on a synthetic serial chain of N revolute joints
 //                           (no balance, no held foot); reported with its O(N) fit.
 // The counters give the number of joints (and KDL segments), and the time per joint, so that
@@ -31,7 +31,6 @@
 
 #include <benchmark/benchmark.h>
 
-#include <map>
 #include <string>
 
 namespace jointly {
@@ -120,12 +119,16 @@ void BM_KdlTreeFkComHrp2(benchmark::State& state) {
   const auto urdf = parse_urdf(std::string(builtin_hrp2_urdf()), "hrp2");
   const KDL::Tree tree = testing::kdl_tree(*urdf);
   const Eigen::VectorXd& q0 = posture(robot, robot.start_posture);
-  std::map<std::string, double> q;
-  for (int i = 0; i < robot.model.size(); ++i) q[robot.model.joints[i].name] = q0[i];
+  const testing::KdlFlatTree flat(tree);
+  std::vector<double> q;
+  for (const std::string& name : flat.joint_names()) q.push_back(q0[robot.model.joint_index(name)]);
+  std::vector<KDL::Frame> frames(flat.segment_names().size());
+  KDL::Vector com;
   for (auto _ : state) {
-    for (auto& [name, value] : q) value += 1e-6;  // a new configuration every time
-    testing::KdlPose pose = testing::kdl_fk_com(tree, q);
-    benchmark::DoNotOptimize(pose.com.data);
+    for (double& value : q) value += 1e-6;  // a new configuration every time
+    flat.compute(q, frames, com);
+    benchmark::DoNotOptimize(com.data);
+    benchmark::DoNotOptimize(frames.data());
     benchmark::ClobberMemory();
   }
   joint_counters(state, robot.model.size());

@@ -40,18 +40,12 @@ void add_children(KDL::Tree& tree, const urdf::Link& link) {
   }
 }
 
-void walk(const KDL::SegmentMap::const_iterator& element, const KDL::Frame& parent,
-          const std::map<std::string, double>& q, KdlPose& out) {
+void flatten(const KDL::SegmentMap::const_iterator& element, int parent, std::vector<const KDL::Segment*>& segments,
+             std::vector<int>& parents) {
   for (const auto& child : element->second.children) {
-    const KDL::Segment& segment = child->second.segment;
-    const auto it = q.find(segment.getJoint().getName());
-    const double value = segment.getJoint().getType() == KDL::Joint::None || it == q.end() ? 0.0 : it->second;
-    const KDL::Frame f = parent * segment.pose(value);
-    out.frames[segment.getName()] = f;
-    const double m = segment.getInertia().getMass();
-    out.com += m * (f * segment.getInertia().getCOG());
-    out.mass += m;
-    walk(child, f, q, out);
+    segments.push_back(&child->second.segment);
+    parents.push_back(parent);
+    flatten(child, static_cast<int>(segments.size()) - 1, segments, parents);
   }
 }
 
@@ -67,11 +61,47 @@ KDL::Tree kdl_tree(const urdf::ModelInterface& urdf) {
   return tree;
 }
 
+KdlFlatTree::KdlFlatTree(const KDL::Tree& tree) {
+  std::vector<const KDL::Segment*> segments;
+  std::vector<int> parents;
+  flatten(tree.getRootSegment(), -1, segments, parents);
+  for (std::size_t k = 0; k < segments.size(); ++k) {
+    const KDL::Joint& joint = segments[k]->getJoint();
+    int index = -1;
+    if (joint.getType() != KDL::Joint::None) {
+      index = static_cast<int>(joint_names_.size());
+      joint_names_.push_back(joint.getName());
+    }
+    entries_.push_back({segments[k], parents[k], index});
+    segment_names_.push_back(segments[k]->getName());
+    mass_ += segments[k]->getInertia().getMass();
+  }
+}
+
+void KdlFlatTree::compute(const std::vector<double>& q, std::vector<KDL::Frame>& frames, KDL::Vector& com) const {
+  frames.resize(entries_.size());
+  com = KDL::Vector::Zero();
+  for (std::size_t k = 0; k < entries_.size(); ++k) {
+    const Entry& e = entries_[k];
+    const KDL::Frame local = e.segment->pose(e.joint < 0 ? 0.0 : q[e.joint]);
+    frames[k] = e.parent < 0 ? local : frames[e.parent] * local;
+    com += e.segment->getInertia().getMass() * (frames[k] * e.segment->getInertia().getCOG());
+  }
+  com = com / mass_;
+}
+
 KdlPose kdl_fk_com(const KDL::Tree& tree, const std::map<std::string, double>& q) {
+  const KdlFlatTree flat(tree);
+  std::vector<double> positions;
+  for (const std::string& name : flat.joint_names()) {
+    const auto it = q.find(name);
+    positions.push_back(it == q.end() ? 0.0 : it->second);
+  }
   KdlPose out;
-  out.com = KDL::Vector::Zero();
-  walk(tree.getRootSegment(), KDL::Frame::Identity(), q, out);
-  out.com = out.com / out.mass;
+  std::vector<KDL::Frame> frames;
+  flat.compute(positions, frames, out.com);
+  for (std::size_t k = 0; k < frames.size(); ++k) out.frames[flat.segment_names()[k]] = frames[k];
+  out.mass = flat.mass();
   return out;
 }
 
