@@ -61,7 +61,7 @@ namespace {
 constexpr int kPopulation = 16;
 constexpr int kGenerations = 10;
 constexpr int kGaThreads = 2;
-constexpr unsigned kSeeds[] = {1, 2, 3};
+constexpr unsigned kSeeds[] = {1, 2, 3, 4, 5};
 
 struct Hrp2Fitness {
   Robot robot = load_robot("hrp2");
@@ -261,6 +261,18 @@ void print_tables() {
     for (const OptimizerResult& r : optimizer_results)
       std::printf("  %-12s %4u %22.17g %11ld %9.2f  %s\n", r.optimizer.c_str(), r.seed, r.fitness_at_budget,
                   r.evaluations, r.wall_s, r.evaluation.c_str());
+    // The spread between seeds is wide at this budget: compare the optimisers on their means.
+    std::printf("\n  %-12s %22s %9s\n", "optimizer", "mean final fitness", "seeds");
+    std::vector<std::string> names;
+    for (const OptimizerResult& r : optimizer_results)
+      if (std::find(names.begin(), names.end(), r.optimizer) == names.end()) names.push_back(r.optimizer);
+    for (const std::string& name : names) {
+      double sum = 0;
+      int n = 0;
+      for (const OptimizerResult& r : optimizer_results)
+        if (r.optimizer == name) sum += r.fitness_at_budget, ++n;
+      std::printf("  %-12s %22.6g %9d\n", name.c_str(), sum / n, n);
+    }
 #ifndef JOINTLY_HAVE_PAGMO
     std::printf("  (built without pagmo2: scripts/setup --bench installs it)\n");
 #endif

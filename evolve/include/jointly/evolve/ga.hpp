@@ -18,8 +18,9 @@ struct GaSettings {
   int tournament = 3;
   int elites = 2;
   double crossover_rate = 0.9;
-  double mutation_rate = 0.1;    // per gene
-  double mutation_sigma = 0.15;  // standard deviation, as a fraction of the gene range
+  // Mutation defaults from a sweep on the HRP-2 energy problem (README: Evolving the gains).
+  double mutation_rate = 0.3;    // per gene
+  double mutation_sigma = 0.07;  // standard deviation, as a fraction of the gene range
   long max_evaluations = 0;      // stop once this many were made; 0: no limit
   int stall_generations = 0;     // stop after this many generations without a better champion; 0: never
 };

@@ -6,7 +6,7 @@
 //   "scenario": "path/to/scenario.json" | {...}, see fitness/scenario.hpp
 //   "fitness": "time" | "distance" | "energy",
 //   "optimizer": {"name": "ga", "tournament": 3, "elites": 2, "crossover_rate": 0.9,
-//                 "mutation_rate": 0.1, "mutation_sigma": 0.15, "stall_generations": 0,
+//                 "mutation_rate": 0.3, "mutation_sigma": 0.07, "stall_generations": 0,
 //                 "max_evaluations": 0}
 //              | {"name": "nlopt", "algorithm": "esch" | "crs2" | "isres"},
 //                 plus for either: "polish": "bobyqa" | "sbplx", "polish_evaluations": N
