@@ -11,16 +11,10 @@ Subtree own_body(const BodyMass& body, bool has_hand, const Vec3& hand_point) {
   return {has_hand, has_hand ? hand_point : Vec3::Zero(), body.mass, body.mass * body.com};
 }
 
-// The translation of i-1 T_i: the placement's, plus the slide of a prismatic joint.
-Vec3 joint_transform_translation(const Model& model, const Data& data, int i) {
-  const JointModel& j = model.joints[i];
-  return j.type == JointType::prismatic ? j.placement.act(j.axis * data.q[i]) : j.placement.translation;
-}
-
 }  // namespace
 
 Subtree Subtree::seen_from_parent(const Model& model, const Data& data, int i) const {
-  const Vec3 offset = joint_transform_translation(model, data, i);
+  const Vec3 offset = joint_offset(model, data, i);
   return {has_hand, has_hand ? Vec3(joint_rotate(model, data, i, hand) + offset) : Vec3::Zero(), mass,
           joint_rotate(model, data, i, first_moment) + mass * offset};
 }

@@ -106,7 +106,7 @@ void step(const Model& model, const Controller& controller, CycleState& state) {
   }
   save(state);
   HoldResult legs = try_steps(model, controller, state);
-  state.blocked = !legs.ok();
+  state.vetoed = !legs.ok();
   if (!legs.ok()) {
     for (const FootHold& hold : controller.holds) fit_hip_step(model, state.kinematics, hold, controller.period, a.step);
     legs = try_steps(model, controller, state);

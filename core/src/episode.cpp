@@ -68,6 +68,7 @@ Episode run_episode(const Model& model, const Controller& controller, const Eige
       distance_at_checkpoint = shared.target_distance;
     }
     step(model, controller, state);
+    e.vetoed_cycles += state.vetoed;
   }
   if (!shared.balance) e.min_support_margin = 0;
   return e;

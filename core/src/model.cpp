@@ -125,16 +125,6 @@ inline void local_transform(const JointModel& j, double q, double c, double s, F
   if (j.type == JointType::prismatic) {
     local.rotation = j.placement.rotation;
     local.translation = j.placement.act(j.axis * q);
-  } else if (j.placement_is_translation && j.axis_kind != JointModel::AxisKind::general) {
-    // The elementary rotation itself: identity but for the turning plane.
-    const int k = static_cast<int>(j.axis_kind), a = (k + 1) % 3, b = (k + 2) % 3;
-    s *= j.axis_sign;
-    local.rotation.setIdentity();
-    local.rotation(a, a) = c;
-    local.rotation(b, b) = c;
-    local.rotation(b, a) = s;
-    local.rotation(a, b) = -s;
-    local.translation = j.placement.translation;
   } else {
     times_rotation(j, j.placement.rotation, c, s, local.rotation);
     local.translation = j.placement.translation;
@@ -160,10 +150,9 @@ Vec3 joint_rotate(const Model& model, const Data& data, int i, const Vec3& v) {
   return j.placement_is_translation ? turned : Vec3(j.placement.rotation * turned);
 }
 
-Frame joint_transform(const Model& model, const Data& data, int i) {
-  Frame local;
-  local_transform(model.joints[i], data.q[i], data.cos_q[i], data.sin_q[i], local);
-  return local;
+Vec3 joint_offset(const Model& model, const Data& data, int i) {
+  const JointModel& j = model.joints[i];
+  return j.type == JointType::prismatic ? j.placement.act(j.axis * data.q[i]) : j.placement.translation;
 }
 
 void forward_kinematics(const Model& model, Data& data) { forward_kinematics(model, data, 0, model.size()); }

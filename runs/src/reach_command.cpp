@@ -31,7 +31,8 @@ Json summary_json(const Robot& robot, const Vec3& target, const Episode& e) {
           {"final_distance", e.final_distance},
           {"max_foot_slip", e.max_foot_slip},
           {"max_foot_tilt", e.max_foot_tilt},
-          {"min_support_margin", e.min_support_margin}};
+          {"min_support_margin", e.min_support_margin},
+          {"vetoed_cycles", e.vetoed_cycles}};
 }
 
 Json trace_json(const Robot& robot, const Episode& e) {
@@ -74,7 +75,8 @@ void run(ReachCommand c) {
   std::cout << "outcome " << summary["outcome"].get<std::string>() << " after " << e.cycles << " cycles ("
             << e.cycles * controller.period << " s)\n"
             << "final distance " << e.final_distance << " m, max foot slip " << e.max_foot_slip
-            << " m, min support margin " << e.min_support_margin << " m\n";
+            << " m, min support margin " << e.min_support_margin << " m\n"
+            << "the held leg vetoed part of the step in " << e.vetoed_cycles << " cycles\n";
 }
 
 }  // namespace

@@ -53,7 +53,7 @@ struct CycleState {
   AgentData agents;
   Eigen::VectorXd saved_q, saved_cos, saved_sin;
   Eigen::VectorXd wanted_step;  // the agents' step before a leg vetoed part of it
-  bool blocked = false;         // a leg could not follow the whole of the last step
+  bool vetoed = false;          // a held leg could not follow the whole of the last step
 };
 
 // State at configuration q, with the frames of a forward sweep.

@@ -41,6 +41,7 @@ struct Episode {
   double max_foot_slip = 0;       // m, largest distance of a held foot from where it stood
   double max_foot_tilt = 0;       // rad, the same for its orientation
   double min_support_margin = 0;  // m, smallest D1 seen (0 without a support polygon)
+  int vetoed_cycles = 0;          // cycles in which a held leg could not follow the whole step
   std::vector<CycleRecord> trace;
 };
 

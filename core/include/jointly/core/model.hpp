@@ -85,12 +85,10 @@ void set_configuration(const Model& model, Data& data, const Eigen::VectorXd& q)
 // Moves joint i by dq; the cached cosine and sine follow by angle addition.
 void move_joint(const Model& model, Data& data, int i, double dq);
 
-// The transform a joint contributes at its current position, i-1 T_i = placement * motion(q_i):
-// what agent i computes from its own q_i alone.
-Frame joint_transform(const Model& model, const Data& data, int i);
-// The rotation part of joint_transform applied to v: a direction or moment of body i seen from
-// its parent, with a few multiplications.
+// Agent i's own transform i-1 T_i = placement * motion(q_i), computed from its q_i alone, applied
+// to a point p of body i: joint_rotate(p) + joint_offset(). Both take a few multiplications.
 Vec3 joint_rotate(const Model& model, const Data& data, int i, const Vec3& v);
+Vec3 joint_offset(const Model& model, const Data& data, int i);
 
 // World frame of every body from the current q (the forward sweep of the agents, run on its own).
 void forward_kinematics(const Model& model, Data& data);
