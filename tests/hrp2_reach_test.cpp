@@ -56,8 +56,7 @@ TEST(Hrp2Reach, ThePapersFloorTarget) {
   EXPECT_EQ(e.outcome, Outcome::reached) << outcome_name(e.outcome) << " at " << e.final_distance << " m";
   EXPECT_LT(e.final_distance, 0.01);
   // The hand really went down to the floor: it started 0.6 m above the target. On the way the
-  // left leg's limits shape the motion: it vetoes part of the hips' step (and the projection
-  // and fallback paths of the veto are exercised).
+  // left leg's limits shape the motion: it vetoes part of the hips' step, so the veto is exercised.
   EXPECT_GT(e.trace.front().target_distance, 0.5);
   EXPECT_GT(e.vetoed_cycles, 0);
   expect_valid_motion(e);
