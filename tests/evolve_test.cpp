@@ -78,6 +78,28 @@ TEST(Ga, CheckpointStateRoundTripsExactly) {
   EXPECT_EQ(ga_state_json(copy), ga_state_json(s));
 }
 
+TEST(Ga, StopsOnEvaluationsAndOnStall) {
+  const SmallProblem& p = small();
+  GaSettings budget = p.settings;
+  budget.generations = 100;
+  budget.max_evaluations = 20;  // 8 first, then 6 children a generation: done after two
+  GaState s = ga_start(p.problem, budget, 7, {}, 2);
+  while (!ga_finished(s, budget)) ga_generation(p.problem, budget, s, 2);
+  EXPECT_EQ(s.generation, 2);
+  EXPECT_EQ(s.evaluations, 20);
+
+  GaSettings stall = p.settings;
+  stall.generations = 100;
+  stall.stall_generations = 2;
+  GaState t = ga_start(p.problem, stall, 7, {}, 2);
+  while (!ga_finished(t, stall)) ga_generation(p.problem, stall, t, 2);
+  ASSERT_GE(t.history.size(), 3u);
+  const std::size_t n = t.history.size();
+  EXPECT_EQ(t.stalled, 2);
+  EXPECT_EQ(t.history[n - 1].best, t.history[n - 3].best);  // two generations without a better champion
+  EXPECT_LT(t.generation, 100);
+}
+
 TEST(Ga, GenesAndGainsConvertBothWays) {
   const SmallProblem& p = small();
   const Genes genes = p.problem.genes(p.robot.default_gains);
