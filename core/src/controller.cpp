@@ -105,15 +105,18 @@ void step(const Model& model, const Controller& controller, CycleState& state) {
                      : 0.0;
   }
   save(state);
+  // Each held leg vetoes what it cannot follow of the hips' step and predicts its own answer.
+  state.vetoed = false;
+  for (const FootHold& hold : controller.holds)
+    state.vetoed = fit_hip_step(model, state.kinematics, hold, controller.period, a.step) || state.vetoed;
   HoldResult legs = try_steps(model, controller, state);
-  state.vetoed = !legs.ok();
   if (!legs.ok()) {
-    for (const FootHold& hold : controller.holds) fit_hip_step(model, state.kinematics, hold, controller.period, a.step);
-    legs = try_steps(model, controller, state);
-  }
-  if (!legs.ok()) {
-    // A leg cannot follow: the agents that carry its hip take their steps one at a time, each
-    // kept only if the legs can follow it together with those kept before.
+    // The first order was not enough: the agents that carry a hip take their steps one at a time,
+    // each kept only if the legs can follow it together with those kept before; the legs start
+    // their closure from where they stand.
+    state.vetoed = true;
+    for (int i = 0; i < model.size(); ++i)
+      if (controller.held[i]) a.step[i] = 0;
     Eigen::VectorXd& wanted = state.wanted_step;
     wanted = a.step;
     scale_hip_steps(controller, a.step, 0.0);

@@ -87,9 +87,9 @@ LegResponse leg_response(const Model& model, const Data& data, const FootHold& h
 
 }  // namespace
 
-void fit_hip_step(const Model& model, const Data& data, const FootHold& hold, double period, Eigen::VectorXd& step) {
+bool fit_hip_step(const Model& model, const Data& data, const FootHold& hold, double period, Eigen::VectorXd& step) {
   const int legs = static_cast<int>(hold.leg.size()), hips = static_cast<int>(hold.hips.size());
-  if (legs == 0 || hips == 0 || legs > kMaxLegJoints || hips > kMaxLegJoints) return;
+  if (legs == 0 || hips == 0 || legs > kMaxLegJoints || hips > kMaxLegJoints) return false;
   const LegResponse response = leg_response(model, data, hold);
   HipStep d(hips);
   for (int c = 0; c < hips; ++c) d[c] = step[hold.hips[c]];
@@ -104,6 +104,7 @@ void fit_hip_step(const Model& model, const Data& data, const FootHold& hold, do
     high = std::max(0.0, std::min(joint.upper - kLimitMargin - q, reach));
   };
   constexpr int kSweeps = 8;
+  bool fitted = false;
   for (int sweep = 0; sweep < kSweeps; ++sweep) {
     bool moved = false;
     for (int c = 0; c < hips; ++c) {
@@ -120,13 +121,19 @@ void fit_hip_step(const Model& model, const Data& data, const FootHold& hold, do
       d += ((asked < low ? low : high) - asked) / norm2 * row.transpose();  // onto the nearest allowed step
       moved = true;
     }
+    fitted = fitted || moved;
     if (!moved) break;
   }
   for (int c = 0; c < hips; ++c) {
     double low, high;
     allowed(hold.hips[c], 1.0, low, high);
     step[hold.hips[c]] = std::clamp(d[c], low, high);  // the carriers' own limits come last: always kept
+    d[c] = step[hold.hips[c]];
   }
+  // The leg's own first-order answer: where its Newton iteration starts.
+  const LegStep predicted = response * d;
+  for (int r = 0; r < legs; ++r) step[hold.leg[r]] = predicted[r];
+  return fitted;
 }
 
 HoldError hold_error(const Model& model, const Data& data, const FootHold& hold) {

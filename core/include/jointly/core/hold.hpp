@@ -1,7 +1,8 @@
 // Keeping a second foot on the floor. The foot's leg (six joints on a humanoid) solves its own
-// small closure problem: a Newton iteration on the leg's 6 x k Jacobian that brings the foot frame
-// back to where it stands. It uses nothing but the leg's joints and the frame handed down to the
-// hip, so it stays local to the leg.
+// small closure problem: it predicts its answer to the hips' step to first order, then a Newton
+// iteration on the leg's 6 x k Jacobian brings the foot frame back exactly where it stands. It
+// uses nothing but the leg's joints, the frame handed down to the hip and the hips' step, so it
+// stays local to the leg.
 #pragma once
 
 #include <jointly/core/controller.hpp>
@@ -24,12 +25,13 @@ struct HoldResult {
   bool ok() const { return converged && within_range && speed_ratio <= 1 + 1e-9; }
 };
 
-// Fits the hip carriers' part of a step to what the leg can follow. To first order a step dq_hip
-// of the joints between the root and the hip (hold.hips) asks the leg for dq_leg = R dq_hip,
-// R = -J_leg^+ J_hip, where J_hip is how the foot would move with the leg rigid. The step is
-// projected, as little as it takes, onto the steps whose dq_leg keeps every leg joint inside its
-// limits and its speed limit; the other agents' steps are left alone.
-void fit_hip_step(const Model& model, const Data& data, const FootHold& hold, double period,
+// The leg's answer to the hips' step. To first order a step dq_hip of the joints between the root
+// and the hip (hold.hips) asks the leg for dq_leg = R dq_hip, R = -J_leg^+ J_hip, where J_hip is how
+// the foot would move with the leg rigid. The hips' part of `step` is projected, as little as it
+// takes, onto the steps whose dq_leg keeps every leg joint inside its limits and its speed limit
+// (the leg's veto); then the leg's part of `step` is set to its predicted dq_leg, where the
+// closure starts from. The other agents' steps are left alone. True when the veto changed the step.
+bool fit_hip_step(const Model& model, const Data& data, const FootHold& hold, double period,
                   Eigen::VectorXd& step);
 
 // Moves the leg so that the foot is back in place, updating the leg's frames, and says whether
