@@ -1,6 +1,8 @@
 #include <jointly/evolve/problem.hpp>
 
+#include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
+#include <tbb/partitioner.h>
 #include <tbb/task_arena.h>
 
 #include <algorithm>
@@ -33,12 +35,25 @@ Genes GainProblem::genes(const Gains& gains) const {
 Evaluation GainProblem::evaluate(const Genes& genes) const { return evaluator_.evaluate(gains(genes)); }
 
 void evaluate_all(const GainProblem& problem, std::vector<Individual>& individuals, int threads) {
+  // One task per episode of every candidate: episodes differ a lot in length (one stalls early,
+  // another runs to the cycle limit), and small tasks keep both threads busy to the end. Each
+  // candidate's results are then aggregated in episode order, whatever ran where.
+  const Evaluator& evaluator = problem.evaluator();
+  const std::size_t episodes = evaluator.episodes().size();
+  std::vector<Gains> gains;
+  for (const Individual& i : individuals) gains.push_back(problem.gains(i.genes));
+  std::vector<std::vector<EpisodeResult>> results(individuals.size(), std::vector<EpisodeResult>(episodes));
   tbb::task_arena arena(std::max(1, threads));
   arena.execute([&] {
-    tbb::parallel_for(std::size_t{0}, individuals.size(), [&](std::size_t k) {
-      individuals[k].evaluation = problem.evaluate(individuals[k].genes);
-    });
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, individuals.size() * episodes, 1),
+                      [&](const tbb::blocked_range<std::size_t>& range) {
+                        for (std::size_t t = range.begin(); t != range.end(); ++t)
+                          results[t / episodes][t % episodes] =
+                              evaluator.run(gains[t / episodes], evaluator.episodes()[t % episodes]);
+                      },
+                      tbb::simple_partitioner());
   });
+  for (std::size_t k = 0; k < individuals.size(); ++k) individuals[k].evaluation = evaluator.aggregate(results[k]);
 }
 
 std::size_t best_index(const std::vector<Individual>& individuals) {

@@ -50,9 +50,14 @@ EpisodeResult Evaluator::run(const Gains& gains, const EpisodeSpec& episode) con
 }
 
 Evaluation Evaluator::evaluate(const Gains& gains) const {
+  std::vector<EpisodeResult> results;
+  for (const EpisodeSpec& spec : episodes_) results.push_back(run(gains, spec));
+  return aggregate(results);
+}
+
+Evaluation Evaluator::aggregate(const std::vector<EpisodeResult>& results) const {
   Evaluation ev;
-  for (const EpisodeSpec& spec : episodes_) {
-    const EpisodeResult r = run(gains, spec);
+  for (const EpisodeResult& r : results) {
     const double score = episode_score(r, kind_);
     ev.fitness += score;
     ev.worst = std::max(ev.worst, score);
@@ -64,7 +69,7 @@ Evaluation Evaluator::evaluate(const Gains& gains) const {
     ev.mean.energy += r.metrics.energy;
     ev.mean.smoothness += r.metrics.smoothness;
   }
-  ev.episodes = static_cast<int>(episodes_.size());
+  ev.episodes = static_cast<int>(results.size());
   const double n = std::max(1, ev.episodes);
   ev.fitness /= n;
   for (double& f : ev.fitness_by_kind) f /= n;

@@ -54,8 +54,12 @@ class Evaluator {
   const Scenario& scenario() const { return scenario_; }
   FitnessKind kind() const { return kind_; }
 
+  const std::vector<EpisodeSpec>& episodes() const { return episodes_; }
   EpisodeResult run(const Gains& gains, const EpisodeSpec& episode) const;
+  // The scenario's episodes one after another, then aggregate().
   Evaluation evaluate(const Gains& gains) const;
+  // Scores and means of one candidate's episodes, given in the order of episodes().
+  Evaluation aggregate(const std::vector<EpisodeResult>& results) const;
 
  private:
   const Robot& robot_;
