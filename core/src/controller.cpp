@@ -25,6 +25,7 @@ Controller make_controller(const Model& model, BodyPoint hand, SupportPolygon su
   c.held.assign(model.size(), 0);
   c.carries_hips.assign(model.size(), 0);
   for (FootHold& h : c.holds) {
+    if (h.leg.empty()) throw std::invalid_argument("foot hold '" + h.link + "' has no leg to hold it");
     for (int j : h.leg) c.held[j] = 1;
     const int hip = model.joints[h.leg.front()].parent;
     h.hips = hip >= 0 ? model.path_from_root(hip) : std::vector<int>{};
@@ -87,9 +88,9 @@ HoldResult try_steps(const Model& model, const Controller& controller, CycleStat
   return all;
 }
 
-void scale_hip_steps(const Controller& controller, Eigen::VectorXd& step, double scale) {
+void stop_hip_carriers(const Controller& controller, Eigen::VectorXd& step) {
   for (Eigen::Index i = 0; i < step.size(); ++i)
-    if (controller.carries_hips[i]) step[i] *= scale;
+    if (controller.carries_hips[i]) step[i] = 0;
 }
 
 }  // namespace
@@ -119,7 +120,7 @@ void step(const Model& model, const Controller& controller, CycleState& state) {
       if (controller.held[i]) a.step[i] = 0;
     Eigen::VectorXd& wanted = state.wanted_step;
     wanted = a.step;
-    scale_hip_steps(controller, a.step, 0.0);
+    stop_hip_carriers(controller, a.step);
     for (int i = 0; i < model.size(); ++i) {
       if (!controller.carries_hips[i] || wanted[i] == 0) continue;
       a.step[i] = wanted[i];
