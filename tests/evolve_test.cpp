@@ -1,30 +1,22 @@
 // The GA on a small fixed-seed HRP-2 problem: elitism, convergence, determinism across thread
 // counts, and an exact round trip of its state through a checkpoint.
+#include "support/hrp2_gain_problem.hpp"
+
 #include <jointly/evolve/ga.hpp>
-#include <jointly/robots/robot.hpp>
 
 #include <gtest/gtest.h>
 
 namespace jointly {
 namespace {
 
-struct SmallProblem {
-  Robot robot = load_robot("hrp2");
-  Scenario scenario = [] {
-    Scenario s;
-    s.name = "test";
-    s.targets = {{0.25, -0.15, 0.05}, {0.3, -0.3, 0.8}};
-    s.episode.max_cycles = 2000;
-    return s;
-  }();
-  Evaluator evaluator{robot, scenario, FitnessKind::energy};
-  GainProblem problem{evaluator};
-  GaSettings settings = [] {
-    GaSettings g;
-    g.population = 8;
-    g.generations = 5;
-    return g;
-  }();
+// The GA settings these tests start from, on the floor and chest-height targets.
+struct SmallProblem : testing::Hrp2GainProblem {
+  SmallProblem()
+      : Hrp2GainProblem(testing::few_targets("test", {{0.25, -0.15, 0.05}, {0.3, -0.3, 0.8}}), FitnessKind::energy) {
+    settings.population = 8;
+    settings.generations = 5;
+  }
+  GaSettings settings;
 };
 
 const SmallProblem& small() {
@@ -36,7 +28,7 @@ GaState run_ga(int threads, int generations) {
   const SmallProblem& p = small();
   GaSettings settings = p.settings;
   settings.generations = generations;
-  GaState s = ga_start(p.problem, settings, 7, {p.problem.genes(p.robot.default_gains)}, threads);
+  GaState s = ga_start(p.problem, settings, 7, {p.default_genes}, threads);
   while (!ga_finished(s, settings)) ga_generation(p.problem, settings, s, threads);
   return s;
 }

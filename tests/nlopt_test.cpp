@@ -2,6 +2,8 @@
 // individual they evaluated (its fitness is the evaluation of its genes, within the bounds, the
 // best they saw), a seed fixes the run, a polish never makes the champion worse, and a bad
 // algorithm name is an InputError that names it.
+#include "support/hrp2_gain_problem.hpp"
+
 #include <jointly/core/error.hpp>
 #include <jointly/evolve/nlopt_optimizer.hpp>
 
@@ -15,19 +17,10 @@
 namespace jointly {
 namespace {
 
-struct Hrp2Problem {
-  Robot robot = load_robot("hrp2");
-  Evaluator evaluator{robot, scenario(), FitnessKind::time};
-  GainProblem problem{evaluator};
-  Genes start = problem.genes(robot.default_gains);
-
-  static Scenario scenario() {
-    Scenario s;
-    s.name = "nlopt_test";
-    s.targets = {Vec3(0.3, -0.3, 0.8), Vec3(0.25, -0.15, 0.05)};
-    s.episode.max_cycles = 2000;
-    return s;
-  }
+struct Hrp2Problem : testing::Hrp2GainProblem {
+  Hrp2Problem()
+      : Hrp2GainProblem(testing::few_targets("nlopt_test", {Vec3(0.3, -0.3, 0.8), Vec3(0.25, -0.15, 0.05)}),
+                        FitnessKind::time) {}
 };
 
 const Hrp2Problem& hrp2() {
@@ -71,12 +64,12 @@ TEST_P(NloptGlobal, ReturnsTheBestIndividualItEvaluated) {
   settings.algorithm = GetParam();
   settings.evaluations = 40;
   Progress progress;
-  const Individual best = nlopt_minimize(h.problem, settings, 7, h.start, progress.callback());
+  const Individual best = nlopt_minimize(h.problem, settings, 7, h.default_genes, progress.callback());
   expect_consistent_progress(progress, settings.evaluations);
   EXPECT_EQ(best.evaluation.fitness, progress.reports.back().second);
   // ESCH, CRS2 and ISRES (NLopt 2.7) put the start in their initial population and evaluate it
   // first, so nothing worse than the start comes back.
-  EXPECT_EQ(progress.reports.front().second, h.problem.evaluate(h.start).fitness);
+  EXPECT_EQ(progress.reports.front().second, h.problem.evaluate(h.default_genes).fitness);
   EXPECT_LE(best.evaluation.fitness, progress.reports.front().second);
   expect_within_bounds(h.problem, best.genes);
   // The returned evaluation is the one of the returned genes (evaluation is deterministic).
@@ -91,8 +84,8 @@ TEST_P(NloptGlobal, SameSeedSameGenes) {
   NloptSettings settings;
   settings.algorithm = GetParam();
   settings.evaluations = 15;
-  const Individual a = nlopt_minimize(h.problem, settings, 42, h.start);
-  const Individual b = nlopt_minimize(h.problem, settings, 42, h.start);
+  const Individual a = nlopt_minimize(h.problem, settings, 42, h.default_genes);
+  const Individual b = nlopt_minimize(h.problem, settings, 42, h.default_genes);
   ASSERT_EQ(a.genes.size(), b.genes.size());
   for (std::size_t g = 0; g < a.genes.size(); ++g) EXPECT_EQ(a.genes[g], b.genes[g]) << "gene " << g;  // bitwise
   EXPECT_EQ(a.evaluation.fitness, b.evaluation.fitness);
@@ -103,7 +96,7 @@ INSTANTIATE_TEST_SUITE_P(Algorithms, NloptGlobal, ::testing::Values("esch", "crs
 
 TEST(NloptPolish, NeverWorseThanTheChampion) {
   const Hrp2Problem& h = hrp2();
-  const Individual champion{h.start, h.problem.evaluate(h.start)};
+  const Individual champion{h.default_genes, h.problem.evaluate(h.default_genes)};
   for (const std::string algorithm : {"bobyqa", "sbplx"}) {
     SCOPED_TRACE(algorithm);
     Progress progress;
@@ -119,7 +112,7 @@ TEST(NloptPolish, NeverWorseThanTheChampion) {
 
 TEST(NloptPolish, NoBudgetReturnsTheChampion) {
   const Hrp2Problem& h = hrp2();
-  Individual champion{h.start, {}};
+  Individual champion{h.default_genes, {}};
   champion.evaluation.fitness = 123.0;  // not evaluated again
   const Individual same = nlopt_polish(h.problem, champion, "bobyqa", 0);
   EXPECT_EQ(same.genes, champion.genes);
@@ -142,11 +135,11 @@ TEST(NloptInput, UnknownAlgorithmIsAnInputErrorNamingIt) {
   const Hrp2Problem& h = hrp2();
   NloptSettings settings;
   settings.algorithm = "simplex-ish";
-  const std::string global = input_error([&] { nlopt_minimize(h.problem, settings, 1, h.start); });
+  const std::string global = input_error([&] { nlopt_minimize(h.problem, settings, 1, h.default_genes); });
   EXPECT_NE(global.find("'simplex-ish'"), std::string::npos) << global;
   EXPECT_NE(global.find("esch"), std::string::npos) << global;
 
-  const Individual champion{h.start, {}};
+  const Individual champion{h.default_genes, {}};
   const std::string local = input_error([&] { nlopt_polish(h.problem, champion, "newton", 10); });
   EXPECT_NE(local.find("'newton'"), std::string::npos) << local;
   EXPECT_NE(local.find("bobyqa"), std::string::npos) << local;
@@ -156,7 +149,7 @@ TEST(NloptInput, NoBudgetIsAnInputError) {
   const Hrp2Problem& h = hrp2();
   NloptSettings settings;
   settings.evaluations = 0;
-  const std::string message = input_error([&] { nlopt_minimize(h.problem, settings, 1, h.start); });
+  const std::string message = input_error([&] { nlopt_minimize(h.problem, settings, 1, h.default_genes); });
   EXPECT_NE(message.find("optimizer.evaluations"), std::string::npos) << message;
 }
 
@@ -165,7 +158,7 @@ TEST(NloptInput, Crs2PopulationBelowDimensionPlusOneIsAnInputError) {
   NloptSettings settings;
   settings.algorithm = "crs2";
   settings.population = 8;
-  const std::string message = input_error([&] { nlopt_minimize(h.problem, settings, 1, h.start); });
+  const std::string message = input_error([&] { nlopt_minimize(h.problem, settings, 1, h.default_genes); });
   EXPECT_NE(message.find("optimizer.population"), std::string::npos) << message;
   EXPECT_NE(message.find(std::to_string(h.problem.dimension() + 1)), std::string::npos) << message;
 }
@@ -179,7 +172,7 @@ TEST(NloptInput, CallbackExceptionPropagatesUnchanged) {
   struct Cancelled : std::runtime_error {
     using std::runtime_error::runtime_error;
   };
-  EXPECT_THROW(nlopt_minimize(h.problem, settings, 1, h.start, [](long, const Individual&) { throw Cancelled("cancelled"); }),
+  EXPECT_THROW(nlopt_minimize(h.problem, settings, 1, h.default_genes, [](long, const Individual&) { throw Cancelled("cancelled"); }),
                Cancelled);
 }
 

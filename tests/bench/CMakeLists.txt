@@ -7,6 +7,7 @@ target_link_libraries(jointly_bench PRIVATE jointly_robots orocos-kdl benchmark:
 # budget. pagmo2 (libpagmo-dev, installed by scripts/setup --bench) is optional: without it the
 # program measures the throughput and the GA alone.
 add_executable(jointly_evolve_bench evolve_bench.cpp)
+target_include_directories(jointly_evolve_bench PRIVATE ${CMAKE_SOURCE_DIR}/tests)
 target_link_libraries(jointly_evolve_bench PRIVATE jointly_evolve benchmark::benchmark)
 find_package(Pagmo CONFIG QUIET)
 if(Pagmo_FOUND)

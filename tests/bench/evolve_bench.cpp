@@ -28,6 +28,8 @@
 //
 // Run (Release build):
 //   build/tests/bench/jointly_evolve_bench
+#include "support/hrp2_gain_problem.hpp"
+
 #include <jointly/evolve/ga.hpp>
 #include <jointly/evolve/problem.hpp>
 #include <jointly/robots/robot.hpp>
@@ -63,19 +65,11 @@ constexpr int kGenerations = 10;
 constexpr int kGaThreads = 2;
 constexpr unsigned kSeeds[] = {1, 2, 3, 4, 5};
 
-struct Hrp2Fitness {
-  Robot robot = load_robot("hrp2");
-  Evaluator evaluator{robot, scenario(), FitnessKind::energy};
-  GainProblem problem{evaluator};
-  Genes default_genes = problem.genes(robot.default_gains);
-
-  static Scenario scenario() {
-    Scenario s;
-    s.name = "evolve_bench";
-    s.targets = {Vec3(0.25, -0.15, 0.05), Vec3(0.3, -0.3, 0.8), Vec3(0.15, 0.05, 0.35)};
-    s.episode.max_cycles = 2000;
-    return s;
-  }
+struct Hrp2Fitness : testing::Hrp2GainProblem {
+  Hrp2Fitness()
+      : Hrp2GainProblem(testing::few_targets("evolve_bench", {Vec3(0.25, -0.15, 0.05), Vec3(0.3, -0.3, 0.8),
+                                                               Vec3(0.15, 0.05, 0.35)}),
+                        FitnessKind::energy) {}
 };
 
 const Hrp2Fitness& hrp2() {
