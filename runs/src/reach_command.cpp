@@ -35,19 +35,37 @@ Json summary_json(const Robot& robot, const Vec3& target, const Episode& e) {
           {"vetoed_cycles", e.vetoed_cycles}};
 }
 
+// The skeleton for pictures: the root body, then each joint's body, with its parent's index.
+Json skeleton_json(const Model& model) {
+  Json names = Json::array({model.root_link}), parents = Json::array({-1});
+  for (const JointModel& j : model.joints) {
+    names.push_back(j.name);
+    parents.push_back(j.parent + 1);
+  }
+  return {{"bodies", names}, {"parents", parents}};
+}
+
 Json trace_json(const Robot& robot, const Episode& e) {
+  const Model& model = robot.model;
   Json joints = Json::array();
-  for (const JointModel& j : robot.model.joints) joints.push_back(j.name);
+  for (const JointModel& j : model.joints) joints.push_back(j.name);
+  Data data = make_data(model);
   Json cycles = Json::array();
-  for (const CycleRecord& r : e.trace)
+  for (const CycleRecord& r : e.trace) {
+    set_configuration(model, data, r.q);
+    forward_kinematics(model, data);
+    Json bodies = Json::array({json_of(model.world_from_root.translation)});
+    for (const Frame& f : data.world_from_body) bodies.push_back(json_of(f.translation));
     cycles.push_back({{"q", std::vector<double>(r.q.data(), r.q.data() + r.q.size())},
                       {"hand", json_of(r.hand)},
                       {"com", json_of(r.com)},
                       {"gamma", r.gamma},
                       {"target_distance", r.target_distance},
                       {"com_distance", r.com_distance},
-                      {"support_margin", r.support_margin}});
-  return {{"joints", joints}, {"trace", cycles}};
+                      {"support_margin", r.support_margin},
+                      {"bodies", bodies}});
+  }
+  return {{"joints", joints}, {"skeleton", skeleton_json(model)}, {"trace", cycles}};
 }
 
 void run(ReachCommand c) {
