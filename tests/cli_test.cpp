@@ -59,6 +59,14 @@ TEST_F(Cli, ReachWritesTheEpisode) {
   EXPECT_EQ(episode["cycles"], summary["cycles"]);
   EXPECT_EQ(episode["trace"].size(), summary["cycles"].get<std::size_t>() + 1);
   EXPECT_EQ(episode["joints"].size(), 30u);
+  // The skeleton: the root body (the right foot, standing still at its ankle) and 30 more.
+  EXPECT_EQ(episode["skeleton"]["parents"].size(), 31u);
+  const auto& first = episode["trace"][0]["bodies"];
+  const auto& last = episode["trace"].back()["bodies"];
+  ASSERT_EQ(first.size(), 31u);
+  EXPECT_EQ(first[0], last[0]);
+  EXPECT_NEAR(first[0][1].get<double>(), -0.095, 1e-12);
+  EXPECT_NEAR(first[0][2].get<double>(), 0.105, 1e-12);
 }
 
 TEST_F(Cli, ReachUsesAGainsFile) {
