@@ -82,11 +82,18 @@ void agent_gradients(const Model& model, const Data& data, AgentData& agents) {
     const Vec3 d_hand = !sub.has_hand ? Vec3::Zero()
                         : revolute    ? Vec3(r * joint.axis.cross(sub.hand))
                                       : Vec3(r * joint.axis);
-    const Vec3 d_moment = revolute ? Vec3(r * joint.axis.cross(sub.first_moment))
-                                   : Vec3(r * joint.axis * sub.mass);
+    const Vec3 d_moment = moment_derivative(model, data, agents, i);
     agents.grad_target[i] = toward_target.dot(d_hand);
     agents.grad_com[i] = toward_centre.dot(d_moment.head<2>());
   }
+}
+
+Vec3 moment_derivative(const Model& model, const Data& data, const AgentData& agents, int i) {
+  const JointModel& joint = model.joints[i];
+  const Subtree& sub = agents.subtree[i];
+  const Mat3& r = data.world_from_body[i].rotation;
+  return joint.type == JointType::revolute ? Vec3(r * joint.axis.cross(sub.first_moment))
+                                           : Vec3(r * joint.axis * sub.mass);
 }
 
 void agents_sense(const Model& model, const Data& data, const BodyPoint& hand,

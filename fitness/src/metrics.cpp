@@ -6,14 +6,8 @@
 namespace jointly {
 
 void gravity_torques(const Model& model, const CycleState& state, Eigen::VectorXd& torque) {
-  for (int i = 0; i < model.size(); ++i) {
-    const JointModel& joint = model.joints[i];
-    const Subtree& sub = state.agents.subtree[i];
-    const Mat3& r = state.kinematics.world_from_body[i].rotation;
-    const Vec3 d_moment = joint.type == JointType::revolute ? Vec3(r * joint.axis.cross(sub.first_moment))
-                                                            : Vec3(r * joint.axis * sub.mass);
-    torque[i] = kGravity * d_moment.z();
-  }
+  for (int i = 0; i < model.size(); ++i)
+    torque[i] = kGravity * moment_derivative(model, state.kinematics, state.agents, i).z();
 }
 
 double positive_work_to_change_velocity(double mass, const Vec3& v1, const Vec3& v2) {

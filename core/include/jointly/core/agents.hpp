@@ -70,6 +70,11 @@ void agent_gradients(const Model& model, const Data& data, AgentData& agents);
 void agents_sense(const Model& model, const Data& data, const BodyPoint& hand,
                   const SupportPolygon& support, const Vec3& target, AgentData& agents);
 
+// Eq. 3 applied to agent i's subtree: the derivative, with respect to q_i, of the first mass
+// moment (sum m_k c_k) of the bodies beyond joint i, in the world frame. From agent i's own frame
+// and subtree message only; backward_sweep() must have run.
+Vec3 moment_derivative(const Model& model, const Data& data, const AgentData& agents, int i);
+
 // The true objectives from a forward-kinematics state (the oracles the agents' gradients are
 // checked against).
 double target_distance(const Model& model, const Data& data, const BodyPoint& hand, const Vec3& target);
