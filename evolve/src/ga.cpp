@@ -123,9 +123,9 @@ Evaluation evaluation_from_json(const Json& j) {
           j.at("fitness_by_kind").get<std::array<double, 3>>()};
 }
 
-}  // namespace
-
 Json individual_json(const Individual& i) { return {{"genes", i.genes}, {"evaluation", evaluation_state_json(i.evaluation)}}; }
+
+}  // namespace
 
 Json ga_state_json(const GaState& s) {
   std::ostringstream rng;

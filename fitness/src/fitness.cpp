@@ -81,9 +81,11 @@ Json metrics_json(const MotionMetrics& m) {
   return {{"time_s", m.time}, {"distance_m", m.distance}, {"energy_J", m.energy}, {"smoothness", m.smoothness}};
 }
 
-Json evaluation_json(const Evaluation& e, FitnessKind kind) {
-  return {{"fitness", fitness_name(kind)}, {"value", e.fitness},  {"worst", e.worst},
-          {"episodes", e.episodes},       {"reached", e.reached}, {"metrics", metrics_json(e.mean)}};
+Json fitness_by_kind_json(const Evaluation& e) {
+  Json j = Json::object();
+  for (FitnessKind k : {FitnessKind::time, FitnessKind::distance, FitnessKind::energy})
+    j[std::string(fitness_name(k))] = e.fitness_by_kind[static_cast<int>(k)];
+  return j;
 }
 
 }  // namespace jointly

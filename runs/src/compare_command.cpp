@@ -39,7 +39,7 @@ Json row_json(const Row& r) {
   return {{"name", r.name},
           {"episodes", e.episodes},
           {"reached", e.reached},
-          {"fitness", {{"time", e.fitness_by_kind[0]}, {"distance", e.fitness_by_kind[1]}, {"energy", e.fitness_by_kind[2]}}},
+          {"fitness", fitness_by_kind_json(e)},
           {"metrics", metrics_json(e.mean)}};
 }
 

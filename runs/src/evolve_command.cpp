@@ -62,7 +62,7 @@ Json alpha_json(const Robot& robot, const RunConfig& c, const GainProblem& probl
           {"fitness", {{"name", fitness_name(c.fitness)}, {"value", e.fitness}, {"worst", e.worst},
                        {"episodes", e.episodes}, {"reached", e.reached}}},
           {"metrics", metrics_json(e.mean)},
-          {"fitness_by_kind", {{"time", e.fitness_by_kind[0]}, {"distance", e.fitness_by_kind[1]}, {"energy", e.fitness_by_kind[2]}}},
+          {"fitness_by_kind", fitness_by_kind_json(e)},
           {"seed", c.seed},
           {"config", result_config(c)},
           {"gains", gains_json(robot, problem.gains(champion.genes))}};

@@ -52,6 +52,5 @@ void ga_generation(const GainProblem& problem, const GaSettings& settings, GaSta
 
 Json ga_state_json(const GaState& state);
 GaState ga_state_from_json(const Json& json, const std::string& where);
-Json individual_json(const Individual& individual);
 
 }  // namespace jointly

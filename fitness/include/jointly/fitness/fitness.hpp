@@ -70,6 +70,7 @@ class Evaluator {
 };
 
 Json metrics_json(const MotionMetrics& m);
-Json evaluation_json(const Evaluation& e, FitnessKind kind);
+// {"time": f, "distance": f, "energy": f}: the fitness under each kind.
+Json fitness_by_kind_json(const Evaluation& e);
 
 }  // namespace jointly
