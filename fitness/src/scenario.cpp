@@ -26,12 +26,7 @@ Scenario read_scenario(const Json& json, const std::string& where) {
       s.failure_sets.push_back(names);
     }
   }
-  if (json.contains("max_cycles")) {
-    const std::string at = key_path(where, "max_cycles");
-    if (!json["max_cycles"].is_number_integer() || json["max_cycles"].get<long>() <= 0)
-      throw InputError(at + ": expected a positive integer, got " + json["max_cycles"].dump());
-    s.episode.max_cycles = json["max_cycles"].get<int>();
-  }
+  read_integer(json, "max_cycles", where, 1, s.episode.max_cycles);
   if (json.contains("tolerance")) {
     s.episode.tolerance = finite_number(json["tolerance"], key_path(where, "tolerance"));
     if (s.episode.tolerance <= 0) throw InputError(key_path(where, "tolerance") + ": must be positive");

@@ -56,6 +56,13 @@ Vec3 vec3(const Json& value, const std::string& where) {
           finite_number(value[2], where + "[2]")};
 }
 
+long integer_at_least(const Json& value, const std::string& where, long minimum) {
+  if (!value.is_number_integer()) throw InputError(where + ": expected an integer, got " + value.dump());
+  const long v = value.get<long>();
+  if (v < minimum) throw InputError(where + ": must be at least " + std::to_string(minimum) + ", got " + value.dump());
+  return v;
+}
+
 Vec2 interval(const Json& value, const std::string& where) {
   if (!value.is_array() || value.size() != 2) throw InputError(where + ": expected [low, high], got " + value.dump());
   const Vec2 v{finite_number(value[0], where + "[0]"), finite_number(value[1], where + "[1]")};

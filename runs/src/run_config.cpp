@@ -8,17 +8,13 @@
 namespace jointly {
 namespace {
 
-long integer(const Json& value, const std::string& where, long minimum) {
-  if (!value.is_number_integer()) throw InputError(where + ": expected an integer, got " + value.dump());
-  const long v = value.get<long>();
-  if (v < minimum) throw InputError(where + ": must be at least " + std::to_string(minimum) + ", got " + value.dump());
-  return v;
-}
-
-double fraction(const Json& value, const std::string& where) {
-  const double v = finite_number(value, where);
-  if (v < 0 || v > 1) throw InputError(where + ": must be within [0, 1], got " + value.dump());
-  return v;
+// object[key] into `field` when the key is there, as a number within [0, 1].
+void read_fraction(const Json& object, std::string_view key, const std::string& where, double& field) {
+  const auto it = object.find(key);
+  if (it == object.end()) return;
+  const std::string at = key_path(where, key);
+  field = finite_number(*it, at);
+  if (field < 0 || field > 1) throw InputError(at + ": must be within [0, 1], got " + it->dump());
 }
 
 std::string relative_to(const std::string& dir, const std::string& path) {
@@ -32,14 +28,13 @@ void read_optimizer(const Json& o, const std::string& where, RunConfig& c) {
   if (c.optimizer == "ga") {
     require_object(o, where, {"name", "tournament", "elites", "crossover_rate", "mutation_rate", "mutation_sigma",
                               "stall_generations", "max_evaluations", "polish", "polish_evaluations"});
-    if (o.contains("tournament")) c.ga.tournament = static_cast<int>(integer(o["tournament"], key_path(where, "tournament"), 1));
-    if (o.contains("elites")) c.ga.elites = static_cast<int>(integer(o["elites"], key_path(where, "elites"), 0));
-    if (o.contains("crossover_rate")) c.ga.crossover_rate = fraction(o["crossover_rate"], key_path(where, "crossover_rate"));
-    if (o.contains("mutation_rate")) c.ga.mutation_rate = fraction(o["mutation_rate"], key_path(where, "mutation_rate"));
-    if (o.contains("mutation_sigma")) c.ga.mutation_sigma = fraction(o["mutation_sigma"], key_path(where, "mutation_sigma"));
-    if (o.contains("stall_generations"))
-      c.ga.stall_generations = static_cast<int>(integer(o["stall_generations"], key_path(where, "stall_generations"), 0));
-    if (o.contains("max_evaluations")) c.ga.max_evaluations = integer(o["max_evaluations"], key_path(where, "max_evaluations"), 0);
+    read_integer(o, "tournament", where, 1, c.ga.tournament);
+    read_integer(o, "elites", where, 0, c.ga.elites);
+    read_fraction(o, "crossover_rate", where, c.ga.crossover_rate);
+    read_fraction(o, "mutation_rate", where, c.ga.mutation_rate);
+    read_fraction(o, "mutation_sigma", where, c.ga.mutation_sigma);
+    read_integer(o, "stall_generations", where, 0, c.ga.stall_generations);
+    read_integer(o, "max_evaluations", where, 0, c.ga.max_evaluations);
   } else if (c.optimizer == "nlopt") {
     require_object(o, where, {"name", "algorithm", "polish", "polish_evaluations"});
     c.nlopt.algorithm = text(required(o, "algorithm", where), key_path(where, "algorithm"));
@@ -53,7 +48,7 @@ void read_optimizer(const Json& o, const std::string& where, RunConfig& c) {
     if (c.polish != "bobyqa" && c.polish != "sbplx")
       throw InputError(key_path(where, "polish") + ": unknown local optimizer '" + c.polish + "' (bobyqa or sbplx)");
   }
-  if (o.contains("polish_evaluations")) c.polish_evaluations = integer(o["polish_evaluations"], key_path(where, "polish_evaluations"), 1);
+  read_integer(o, "polish_evaluations", where, 1, c.polish_evaluations);
 }
 
 }  // namespace
@@ -76,8 +71,8 @@ RunConfig parse_run_config(const Json& json, const std::string& where, const std
   }
   c.fitness = fitness_kind(text(required(json, "fitness", where), key_path(where, "fitness")), key_path(where, "fitness"));
   if (json.contains("optimizer")) read_optimizer(json["optimizer"], key_path(where, "optimizer"), c);
-  if (json.contains("population")) c.ga.population = static_cast<int>(integer(json["population"], key_path(where, "population"), 2));
-  if (json.contains("generations")) c.ga.generations = static_cast<int>(integer(json["generations"], key_path(where, "generations"), 0));
+  read_integer(json, "population", where, 2, c.ga.population);
+  read_integer(json, "generations", where, 0, c.ga.generations);
   // NLopt gets the GA's budget: the first population, then the children of every generation.
   c.nlopt.evaluations = static_cast<long>(c.ga.population) +
                         static_cast<long>(c.ga.generations) * std::max(0, c.ga.population - c.ga.elites);
@@ -86,11 +81,10 @@ RunConfig parse_run_config(const Json& json, const std::string& where, const std
     c.gene_min = b[0];
     c.gene_max = b[1];
   }
-  if (json.contains("seed")) c.seed = static_cast<std::uint64_t>(integer(json["seed"], key_path(where, "seed"), 0));
-  if (json.contains("threads")) c.threads = static_cast<int>(integer(json["threads"], key_path(where, "threads"), 1));
+  read_integer(json, "seed", where, 0, c.seed);
+  read_integer(json, "threads", where, 1, c.threads);
   if (json.contains("output")) c.output = text(json["output"], key_path(where, "output"));
-  if (json.contains("checkpoint_every"))
-    c.checkpoint_every = static_cast<int>(integer(json["checkpoint_every"], key_path(where, "checkpoint_every"), 0));
+  read_integer(json, "checkpoint_every", where, 0, c.checkpoint_every);
   return c;
 }
 

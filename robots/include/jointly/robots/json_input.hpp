@@ -26,5 +26,13 @@ double finite_number(const Json& value, const std::string& where);
 std::string text(const Json& value, const std::string& where);
 Vec3 vec3(const Json& value, const std::string& where);
 Vec2 interval(const Json& value, const std::string& where);  // [low, high], low < high
+long integer_at_least(const Json& value, const std::string& where, long minimum);
+
+// object[key] into `field` when the key is there, as an integer of at least `minimum`.
+template <class Integer>
+void read_integer(const Json& object, std::string_view key, const std::string& where, long minimum, Integer& field) {
+  const auto it = object.find(key);
+  if (it != object.end()) field = static_cast<Integer>(integer_at_least(*it, key_path(where, key), minimum));
+}
 
 }  // namespace jointly
