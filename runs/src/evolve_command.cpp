@@ -82,7 +82,6 @@ class GaRun {
       state_ = ga_start(problem_, c_.ga, c_.seed, {start}, c_.threads);
     }
     ProgressBar bar(c_.ga.generations);
-    const auto begin = std::chrono::steady_clock::now();
     const long evaluations_before = state_.evaluations;
     int this_time = 0;
     bar.update(state_.generation, fitness_detail(state_.history.back(), 0));
@@ -94,9 +93,7 @@ class GaRun {
       }
       ga_generation(problem_, c_.ga, state_, c_.threads);
       ++this_time;
-      const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
-      bar.update(state_.generation,
-                 fitness_detail(state_.history.back(), (state_.evaluations - evaluations_before) / std::max(seconds, 1e-9)));
+      bar.update(state_.generation, fitness_detail(state_.history.back(), bar.rate(state_.evaluations - evaluations_before)));
       if (c_.checkpoint_every > 0 && state_.generation % c_.checkpoint_every == 0) save(checkpoint.string());
     }
     bar.finish();
@@ -129,14 +126,12 @@ class GaRun {
 // A history row every `population` evaluations, so that NLopt's runs plot beside the GA's.
 Individual run_nlopt(const RunConfig& c, const GainProblem& problem, const Genes& start, std::vector<GenerationRecord>& history) {
   ProgressBar bar(c.nlopt.evaluations);
-  const auto begin = std::chrono::steady_clock::now();
   auto progress = [&](long evaluations, const Individual& best) {
     if (evaluations % c.ga.population != 0 && evaluations != c.nlopt.evaluations) return;
-    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
     const double fitness = best.evaluation.fitness;
     history.push_back({static_cast<int>(history.size()), evaluations, fitness, fitness, best.evaluation});
     std::ostringstream s;
-    s << "eval " << evaluations << " best " << fitness << " | " << static_cast<long>(evaluations / std::max(seconds, 1e-9))
+    s << "eval " << evaluations << " best " << fitness << " | " << static_cast<long>(bar.rate(evaluations))
       << " eval/s";
     bar.update(evaluations, s.str());
   };

@@ -1,5 +1,6 @@
 #include "progress.hpp"
 
+#include <algorithm>
 #include <cstdio>
 #include <unistd.h>
 
@@ -18,6 +19,11 @@ void ProgressBar::update(long done, const std::string& detail) {
                std::string(filled, '#').c_str(), 100 * share, detail.c_str(), static_cast<int>(eta) / 60,
                static_cast<int>(eta) % 60, terminal_ ? "\033[K" : "\n");
   std::fflush(stderr);
+}
+
+double ProgressBar::rate(long units) const {
+  const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  return static_cast<double>(units) / std::max(elapsed, 1e-9);
 }
 
 void ProgressBar::finish() {

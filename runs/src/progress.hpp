@@ -13,6 +13,8 @@ class ProgressBar {
   // `done` of `total` units finished; `detail` follows the bar.
   void update(long done, const std::string& detail);
   void finish();
+  // Work units per second since the bar was made.
+  double rate(long units) const;
 
  private:
   long total_;
