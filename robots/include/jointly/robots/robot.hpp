@@ -46,7 +46,7 @@ struct Robot {
   Gains default_gains;
 };
 
-// "hrp2" is the built-in HRP-2; anything else is a URDF file. The profile, when given, is a file.
+// Profiles (profile.cpp). "hrp2" is the built-in HRP-2; anything else is a URDF file. The profile, when given, is a file.
 Robot load_robot(const std::string& robot, const std::optional<std::string>& profile_path = std::nullopt);
 
 const Eigen::VectorXd& posture(const Robot& robot, const std::string& name, const std::string& where = "posture");
@@ -54,12 +54,17 @@ const Eigen::VectorXd& posture(const Robot& robot, const std::string& name, cons
 // Joint values {"joint name": value} over q; `where` names their source in messages.
 Eigen::VectorXd with_joint_values(const Robot& robot, Eigen::VectorXd q, const Json& values, const std::string& where);
 
+// Gains files (gains_file.cpp). {joint: {"alpha_target": a, "alpha_com": b}} over `gains`.
+Gains with_joint_gains(const Robot& robot, Gains gains, const Json& joints, const std::string& where);
 // Gains from {"gains": {"joint": {"alpha_target": a, "alpha_com": b}}}, over the robot's defaults.
 Gains read_gains(const Robot& robot, const std::string& path);
 Json gains_json(const Robot& robot, const Gains& gains);
 
 // Joints named in a list, for failure sets; an unknown name is an InputError.
 std::vector<int> joint_indices(const Robot& robot, const std::vector<std::string>& names, const std::string& where);
+
+// Stances (stance.cpp). The world frame of a sole's centre, after forward_kinematics().
+Frame sole_frame(const Robot& robot, const Data& data, const Sole& sole);
 
 // The controller of a robot standing at q0: the support polygon of its soles there, its other
 // feet held where they are, these gains and failed agents.

@@ -113,23 +113,6 @@ void read_postures(const ProfileSource& p, Robot& robot) {
   }
 }
 
-Gains gains_over(const Robot& robot, Gains gains, const Json& joints, const std::string& where) {
-  if (!joints.is_object()) throw InputError(where + ": expected {joint: {alpha_target, alpha_com}}");
-  for (const auto& [name, g] : joints.items()) {
-    const std::string at = key_path(where, name);
-    const int i = robot.model.joint_index(name);
-    if (i < 0) throw InputError(at + ": no joint of that name in the robot");
-    require_object(g, at, {"alpha_target", "alpha_com"});
-    for (auto [key, target] : {std::pair{"alpha_target", &gains.alpha_target}, std::pair{"alpha_com", &gains.alpha_com}}) {
-      if (!g.contains(key)) continue;
-      const double v = finite_number(g[key], key_path(at, key));
-      if (v < 0) throw InputError(key_path(at, key) + ": a gain cannot be negative");
-      (*target)[i] = v;
-    }
-  }
-  return gains;
-}
-
 void read_default_gains(const ProfileSource& p, Robot& robot) {
   double alpha_target = kDefaultAlphaTarget, alpha_com = kDefaultAlphaCom;
   const auto it = p.json.find("default_gains");
@@ -143,12 +126,7 @@ void read_default_gains(const ProfileSource& p, Robot& robot) {
   if (it->contains("alpha_com")) alpha_com = finite_number((*it)["alpha_com"], key_path(where, "alpha_com"));
   robot.default_gains = uniform_gains(robot.model, alpha_target, alpha_com);
   if (it->contains("joints"))
-    robot.default_gains = gains_over(robot, robot.default_gains, (*it)["joints"], key_path(where, "joints"));
-}
-
-Frame sole_frame(const Robot& robot, const Data& data, const Sole& sole) {
-  const LinkFrame& link = *robot.model.find_link(sole.link);
-  return link_world_frame(robot.model, data, link) * Frame::Translation(sole.origin);
+    robot.default_gains = with_joint_gains(robot, robot.default_gains, (*it)["joints"], key_path(where, "joints"));
 }
 
 // Floor z = 0 at the root sole, axes of the root sole, origin midway between the sole centres.
@@ -233,19 +211,6 @@ Eigen::VectorXd with_joint_values(const Robot& robot, Eigen::VectorXd q, const J
   return q;
 }
 
-Gains read_gains(const Robot& robot, const std::string& path) {
-  const Json json = read_json_file(path);
-  if (!json.is_object()) throw InputError(path + ": expected an object with a \"gains\" key");
-  return gains_over(robot, robot.default_gains, required(json, "gains", path), key_path(path, "gains"));
-}
-
-Json gains_json(const Robot& robot, const Gains& gains) {
-  Json j = Json::object();
-  for (int i = 0; i < robot.model.size(); ++i)
-    j[robot.model.joints[i].name] = {{"alpha_target", gains.alpha_target[i]}, {"alpha_com", gains.alpha_com[i]}};
-  return j;
-}
-
 std::vector<int> joint_indices(const Robot& robot, const std::vector<std::string>& names, const std::string& where) {
   std::vector<int> indices;
   for (const std::string& name : names) {
@@ -254,32 +219,6 @@ std::vector<int> joint_indices(const Robot& robot, const std::vector<std::string
     indices.push_back(i);
   }
   return indices;
-}
-
-Controller stance_controller(const Robot& robot, const Eigen::VectorXd& q0, Gains gains, const std::vector<int>& failed) {
-  const Model& model = robot.model;
-  Data data = make_data(model);
-  set_configuration(model, data, q0);
-  forward_kinematics(model, data);
-  std::vector<Vec2> corners;
-  std::vector<FootHold> holds;
-  const std::vector<int> hand_path = robot.hand.body < 0 ? std::vector<int>{} : model.path_from_root(robot.hand.body);
-  for (std::size_t k = 0; k < robot.soles.size(); ++k) {
-    const Sole& sole = robot.soles[k];
-    const Frame world_sole = sole_frame(robot, data, sole);
-    for (double x : {sole.x_range[0], sole.x_range[1]})
-      for (double y : {sole.y_range[0], sole.y_range[1]}) corners.push_back(world_sole.act(Vec3(x, y, 0)).head<2>());
-    if (k == 0) continue;  // the root foot is the fixed base of the tree
-    const LinkFrame& link = *model.find_link(sole.link);
-    FootHold hold{sole.link, {}, {}, link.body, link.offset * Frame::Translation(sole.origin), world_sole};
-    if (link.body >= 0)
-      for (int j : model.path_from_root(link.body))
-        if (std::find(hand_path.begin(), hand_path.end(), j) == hand_path.end()) hold.leg.push_back(j);
-    if (!hold.leg.empty()) holds.push_back(hold);  // a foot on the root body stands on its own
-  }
-  Controller c = make_controller(model, robot.hand, convex_support(corners), holds, std::move(gains));
-  for (int i : failed) c.locked[i] = 1;
-  return c;
 }
 
 }  // namespace jointly
