@@ -11,6 +11,8 @@ int main(int argc, char** argv) {
   jointly::add_reach_command(app);
   jointly::add_evolve_command(app);
   jointly::add_compare_command(app);
+  jointly::add_certify_command(app);
+  jointly::add_tolerance_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::Success& e) {

@@ -9,5 +9,7 @@ void add_robot_command(CLI::App& app);
 void add_reach_command(CLI::App& app);
 void add_evolve_command(CLI::App& app);
 void add_compare_command(CLI::App& app);
+void add_certify_command(CLI::App& app);
+void add_tolerance_command(CLI::App& app);
 
 }  // namespace jointly
