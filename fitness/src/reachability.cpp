@@ -44,7 +44,7 @@ Stance stance_of(const Robot& robot, const Eigen::VectorXd& q0) {
   }
   s.polygon = stance_controller(robot, q0, robot.default_gains).support;
   const auto& v = s.polygon.vertices;  // counter-clockwise: the inside is on the left of each edge
-  for (std::size_t i = 0; i < v.size(); ++i) {
+  for (std::size_t i = 0; i < v.size() && !s.polygon.empty(); ++i) {
     const Vec2 along = (v[(i + 1) % v.size()] - v[i]).normalized();
     const Vec2 normal(-along.y(), along.x());
     s.edges.push_back({normal, normal.dot(v[i])});

@@ -7,8 +7,13 @@
 // and kept when the oracle certifies them with no failure, until there are --targets of them;
 // trial t of every k aims at target t mod --targets, so that the k differ only by their failures.
 // A trial whose target the oracle cannot certify with its failures counts among the trials but
-// not among the oracle-reachable ones. Every random draw (targets, failure sets, the oracle's
-// seeds) is made up front from --seed in trial order: the output does not depend on the threads.
+// not among the oracle-reachable ones. The oracle is the stricter judge of balance: it wants the
+// COM projection 1 cm inside the polygon, where the controller only falls outside it.
+// Every random draw (targets, failure sets, the oracle's seeds) is made up front from --seed in
+// trial order: the output does not depend on the threads.
+//
+// trials.csv also says, per trial, how far a locked joint moved (it should not) and which free
+// joints (held legs included) ended on a limit: what a study of the misses needs.
 #include "cli_common.hpp"
 #include "progress.hpp"
 
