@@ -1,5 +1,4 @@
 #include <jointly/core/episode.hpp>
-#include <jointly/core/hold.hpp>
 
 #include <algorithm>
 #include <limits>
@@ -24,9 +23,9 @@ CycleRecord record_of(const CycleState& s) {
           sh.com_distance, sh.support.edge_distance};
 }
 
-void track_feet(const Model& model, const Controller& controller, const Data& data, Episode& e) {
-  for (const FootHold& hold : controller.holds) {
-    const HoldError err = hold_error(model, data, hold);
+// The feet as sense() measured them.
+void track_feet(const HoldsData& holds, Episode& e) {
+  for (const HoldError& err : holds.errors) {
     e.max_foot_slip = std::max(e.max_foot_slip, err.position);
     e.max_foot_tilt = std::max(e.max_foot_tilt, err.rotation);
   }
@@ -45,7 +44,7 @@ Episode run_episode(const Model& model, const Controller& controller, const Eige
     sense(model, controller, target, state);
     if (observe) observe(state);
     if (options.record) e.trace.push_back(record_of(state));
-    track_feet(model, controller, state.kinematics, e);
+    track_feet(state.holds, e);
     if (shared.balance) e.min_support_margin = std::min(e.min_support_margin, shared.support.edge_distance);
     e.final_distance = shared.target_distance;
     if (shared.balance && shared.support.edge_distance < 0) {
@@ -68,7 +67,7 @@ Episode run_episode(const Model& model, const Controller& controller, const Eige
       distance_at_checkpoint = shared.target_distance;
     }
     step(model, controller, state);
-    e.vetoed_cycles += state.vetoed;
+    e.vetoed_cycles += state.holds.vetoed;
   }
   if (!shared.balance) e.min_support_margin = 0;
   return e;

@@ -1,8 +1,6 @@
 // The controller of a robot standing in a posture: its support polygon, its held feet, its gains.
 #include <jointly/robots/robot.hpp>
 
-#include <algorithm>
-
 namespace jointly {
 
 Frame sole_frame(const Robot& robot, const Data& data, const Sole& sole) {
@@ -16,8 +14,7 @@ Controller stance_controller(const Robot& robot, const Eigen::VectorXd& q0, Gain
   set_configuration(model, data, q0);
   forward_kinematics(model, data);
   std::vector<Vec2> corners;
-  std::vector<FootHold> holds;
-  const std::vector<int> hand_path = robot.hand.body < 0 ? std::vector<int>{} : model.path_from_root(robot.hand.body);
+  std::vector<HoldModel> holds;
   for (std::size_t k = 0; k < robot.soles.size(); ++k) {
     const Sole& sole = robot.soles[k];
     const Frame world_sole = sole_frame(robot, data, sole);
@@ -25,13 +22,10 @@ Controller stance_controller(const Robot& robot, const Eigen::VectorXd& q0, Gain
       for (double y : {sole.y_range[0], sole.y_range[1]}) corners.push_back(world_sole.act(Vec3(x, y, 0)).head<2>());
     if (k == 0) continue;  // the root foot is the fixed base of the tree
     const LinkFrame& link = *model.find_link(sole.link);
-    FootHold hold{sole.link, {}, {}, link.body, link.offset * Frame::Translation(sole.origin), world_sole};
-    if (link.body >= 0)
-      for (int j : model.path_from_root(link.body))
-        if (std::find(hand_path.begin(), hand_path.end(), j) == hand_path.end()) hold.leg.push_back(j);
-    if (!hold.leg.empty()) holds.push_back(hold);  // a foot on the root body stands on its own
+    HoldModel hold = make_hold(model, sole.link, link.body, link.offset * Frame::Translation(sole.origin), world_sole, robot.hand);
+    if (!hold.leg.empty()) holds.push_back(std::move(hold));  // a foot on the root body stands on its own
   }
-  Controller c = make_controller(model, robot.hand, convex_support(corners), holds, std::move(gains));
+  Controller c = make_controller(model, robot.hand, convex_support(corners), std::move(holds), std::move(gains));
   for (int i : failed) c.locked[i] = 1;
   return c;
 }

@@ -1,13 +1,53 @@
-// Keeping a second foot on the floor. The foot's leg (six joints on a humanoid) solves its own
-// small closure problem: it predicts its answer to the hips' step to first order, then a Newton
-// iteration on the leg's 6 x k Jacobian brings the foot frame back exactly where it stands. It
-// uses nothing but the leg's joints, the frame handed down to the hip and the hips' step, so it
-// stays local to the leg.
+// Keeping a second foot on the floor: the hold's model (built once, by the robot loader) and its
+// per-cycle data side by side, as Pinocchio's contact-info.hpp keeps a constraint's, and the
+// algorithms of the leg that holds the foot.
+//
+// The foot's leg (six joints on a humanoid) does not follow the objectives: it solves its own
+// small closure problem. Before the agents move it vetoes what it cannot follow of the step of the
+// joints that carry its hip and predicts its answer to the rest to first order; after they moved, a
+// Newton iteration on the leg's Jacobian brings the foot frame back where it stands. It uses
+// nothing but the leg's joints, the frame handed down to the hip and the hips' step, so it stays
+// local to the leg.
+//
+// A locked joint never moves, wherever it is: a locked hip carrier's step stays 0 (its column is
+// out of the veto), a locked leg joint is out of the leg's Jacobian. A leg with fewer than six free
+// joints cannot follow every hip motion: it lets through only the hip steps whose foot motion its
+// free joints can undo (see fit_hip_step).
 #pragma once
 
-#include <jointly/core/controller.hpp>
+#include <jointly/core/model.hpp>
+
+#include <Eigen/Core>
+#include <string>
+#include <vector>
 
 namespace jointly {
+
+// A foot that stands on the floor besides the root foot, and the leg that holds it there.
+struct HoldModel {
+  std::string link;
+  std::vector<int> leg;   // joints from the hip side to the foot
+  std::vector<int> hips;  // joints from the root to the leg: they carry its hip
+  int body = -1;          // the body the foot belongs to
+  Frame sole_offset;      // the held frame, in that body's frame
+  Frame world_pose;       // where it is held
+};
+
+// The hold of the sole `sole_offset` of `body` at `world_pose`. Its leg is the path from the root
+// to the foot less the joints that also carry the hand (they belong to the reaching chain). An
+// empty leg means that the foot is on the root body: it stands on its own.
+HoldModel make_hold(const Model& model, std::string link, int body, const Frame& sole_offset,
+                    const Frame& world_pose, const BodyPoint& hand);
+
+// The feet a controller holds, and what that makes of each joint.
+struct Holds {
+  std::vector<HoldModel> feet;
+  std::vector<char> held;          // joints that belong to a leg of `feet`
+  std::vector<char> carries_hips;  // joints between the root and a held leg
+};
+
+// Fills `held` and `carries_hips`; every foot must have a leg.
+Holds make_holds(const Model& model, std::vector<HoldModel> feet);
 
 struct HoldError {
   double position = 0;  // m
@@ -15,28 +55,57 @@ struct HoldError {
 };
 
 // How far the foot of `hold` is from where it is held, for the current frames.
-HoldError hold_error(const Model& model, const Data& data, const FootHold& hold);
+HoldError hold_error(const Model& model, const Data& data, const HoldModel& hold);
+
+// Everything the holds write during a cycle, allocated once.
+struct HoldsData {
+  std::vector<HoldError> errors;  // per foot, at the last sense (before the step)
+  Eigen::VectorXd q_before, cos_before, sin_before;  // where the cycle's step started
+  Eigen::VectorXd wanted;  // the agents' step before a leg vetoed part of it
+  bool vetoed = false;     // some leg could not follow the whole of the last step
+};
+
+HoldsData make_holds_data(const Model& model);
+
+// Every foot's error for the current frames (part of sensing; `errors` is sized on the first call).
+void measure_holds(const Model& model, const Data& data, const Holds& holds, HoldsData& hd);
 
 struct HoldResult {
-  bool converged = false;     // the foot is back in place (to 1e-10 m and rad)
+  bool converged = false;     // the foot is back in place (see restore_hold)
   bool within_range = false;  // every leg joint inside its position limits
   double speed_ratio = 0;     // largest |q - q_before| / (speed limit x period) over the leg
 
   bool ok() const { return converged && within_range && speed_ratio <= 1 + 1e-9; }
 };
 
-// The leg's answer to the hips' step. To first order a step dq_hip of the joints between the root
-// and the hip (hold.hips) asks the leg for dq_leg = R dq_hip, R = -J_leg^+ J_hip, where J_hip is how
-// the foot would move with the leg rigid. The hips' part of `step` is projected, as little as it
-// takes, onto the steps whose dq_leg keeps every leg joint inside its limits and its speed limit
-// (the leg's veto); then the leg's part of `step` is set to its predicted dq_leg, where the
-// closure starts from. The other agents' steps are left alone. True when the veto changed the step.
-bool fit_hip_step(const Model& model, const Data& data, const FootHold& hold, double period,
-                  Eigen::VectorXd& step);
+// The leg's answer to the hips' step (the entries of `step` for hold.hips; the leg's entries are
+// overwritten). To first order a step dq_hip of the free hip carriers moves the foot by
+// J_hip dq_hip, which the free leg joints undo with dq_leg = R dq_hip, R = -J_leg^+ J_hip. That is
+// exact only when J_hip dq_hip lies in the range of J_leg: always with six regular free leg
+// joints, on a subspace of hip steps with fewer. So the hips' step is projected onto the steps
+// whose foot motion the leg can undo (and which also take back, in the directions the leg cannot
+// reach, the foot error left by the last cycle), then, as little as it takes, onto those whose
+// dq_leg keeps every leg joint inside its limits and its speed limit; what still does not fit is
+// scaled down. Locked joints keep a zero step. The leg's part of `step` is set to its predicted
+// dq_leg, where the closure starts from. True when the veto changed the step.
+bool fit_hip_step(const Model& model, const Data& data, const HoldModel& hold, const std::vector<char>& locked,
+                  double period, Eigen::VectorXd& step);
 
-// Moves the leg so that the foot is back in place, updating the leg's frames, and says whether
-// the leg could do it within its limits from q_before over one `period`.
-HoldResult restore_hold(const Model& model, Data& data, const FootHold& hold,
-                        const Eigen::VectorXd& q_before, double period);
+// Moves the free leg joints so that the foot is back in place, updating the leg's frames, and
+// says whether the leg could do it within its limits from q_before over one `period`. Six or more
+// free joints put the foot back to 1e-10 m and rad; fewer put back what they can reach, and the
+// rest must stay within a slack of 0.5 mm and 5 mrad (or not grow beyond `before`, the error at
+// the start of the cycle): the next cycle's veto takes it back.
+HoldResult restore_hold(const Model& model, Data& data, const HoldModel& hold, const HoldError& before,
+                        const std::vector<char>& locked, const Eigen::VectorXd& q_before, double period);
+
+// The holds' part of a cycle: moves every joint by `step` (the agents' steps, zero for the legs
+// and the locked joints) from the configuration in `data`, and lets every held leg follow. Each leg
+// first vetoes what it cannot follow (fit_hip_step); if the exact closure still fails, the hip
+// carriers take their steps one at a time, each kept only if the legs follow it together with
+// those kept before. The other joints move on in every case. `step` ends as what every joint
+// actually did, the legs' closure included; the frames are left current.
+void step_holding_feet(const Model& model, const Holds& holds, const std::vector<char>& locked, double period,
+                       Data& data, HoldsData& hd, Eigen::VectorXd& step);
 
 }  // namespace jointly
