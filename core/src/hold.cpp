@@ -218,8 +218,8 @@ bool fit_hip_step(const Model& model, const Data& data, const HoldModel& hold, c
   };
   constexpr int kSweeps = 8;
   constexpr double kFollowed = 1e-12;  // a residual of A d = b this small is followed
-  bool fitted = false;
-  for (int sweep = 0; sweep < kSweeps; ++sweep) {
+  bool fitted = false, fits = false;
+  for (int sweep = 0; sweep < kSweeps && !fits; ++sweep) {
     bool moved = followable.residual(d) > kFollowed;
     followable.project(d);
     for (int c = 0; c < hips.size; ++c) {
@@ -238,29 +238,30 @@ bool fit_hip_step(const Model& model, const Data& data, const HoldModel& hold, c
       moved = true;
     }
     fitted = fitted || moved;
-    if (!moved) break;
+    fits = !moved;
   }
-  // What still does not fit after the sweeps is scaled down towards the smallest followable step:
-  // d = smallest + t (d - smallest), the largest t in [0, 1] that every set allows.
-  followable.project(d);
-  const JointStep along = d - followable.smallest;
-  double t = 1;
-  auto keep_within = [&t](double at_start, double slope, double low, double high) {
-    if (slope > 0 && at_start + t * slope > high) t = std::max(0.0, (high - at_start) / slope);
-    if (slope < 0 && at_start + t * slope < low) t = std::max(0.0, (low - at_start) / slope);
-  };
-  for (int c = 0; c < hips.size; ++c) {
-    double low, high;
-    allowed(hips.index[c], 1.0, low, high);
-    keep_within(followable.smallest[c], along[c], low, high);
+  if (!fits) {
+    // What still does not fit after the sweeps is scaled down towards the smallest followable
+    // step: d = smallest + t (d - smallest), the largest t in [0, 1] that every set allows.
+    followable.project(d);
+    const JointStep along = d - followable.smallest;
+    double t = 1;
+    auto keep_within = [&t](double at_start, double slope, double low, double high) {
+      if (slope > 0 && at_start + t * slope > high) t = std::max(0.0, (high - at_start) / slope);
+      if (slope < 0 && at_start + t * slope < low) t = std::max(0.0, (low - at_start) / slope);
+    };
+    for (int c = 0; c < hips.size; ++c) {
+      double low, high;
+      allowed(hips.index[c], 1.0, low, high);
+      keep_within(followable.smallest[c], along[c], low, high);
+    }
+    for (int r = 0; r < legs.size; ++r) {
+      double low, high;
+      allowed(legs.index[r], kSpeedShare, low, high);
+      keep_within(response.row(r).dot(followable.smallest), response.row(r).dot(along), low, high);
+    }
+    d = followable.smallest + t * along;
   }
-  for (int r = 0; r < legs.size; ++r) {
-    double low, high;
-    allowed(legs.index[r], kSpeedShare, low, high);
-    keep_within(response.row(r).dot(followable.smallest), response.row(r).dot(along), low, high);
-  }
-  fitted = fitted || t < 1;
-  d = followable.smallest + t * along;
   for (int c = 0; c < hips.size; ++c) {
     double low, high;
     allowed(hips.index[c], 1.0, low, high);
