@@ -83,7 +83,7 @@ std::vector<int> default_pool(const Setup& s) {
   const Controller c = stance_controller(s.robot, s.q0, s.gains);
   std::vector<int> pool;
   for (int i = 0; i < s.robot.model.size(); ++i)
-    if (!c.held[i]) pool.push_back(i);
+    if (!c.holds.held[i]) pool.push_back(i);
   return pool;
 }
 
