@@ -37,8 +37,10 @@ void finalize_model(Model& model) {
   for (int i = 0; i < n; ++i) {
     JointModel& j = model.joints[i];
     if (j.parent >= i) throw std::logic_error("model joints are not sorted parents first");
-    if (std::abs(j.axis.norm() - 1) > 1e-9)
-      throw InputError("joint '" + j.name + "': axis is not a unit vector");
+    if (!(std::abs(j.axis.norm() - 1) <= 1e-9)) throw InputError("joint '" + j.name + "': axis is not a unit vector");
+    if (!j.placement.rotation.allFinite() || !j.placement.translation.allFinite() || !(j.lower <= j.upper) ||
+        std::isnan(j.lower) || !(j.max_speed > 0 && std::isfinite(j.max_speed)))
+      throw InputError("joint '" + j.name + "': a placement, limit or speed that is not a finite number");
     j.subtree_end = i + 1;
     j.axis_kind = JointModel::AxisKind::general;
     j.axis_sign = 1;
@@ -58,6 +60,12 @@ void finalize_model(Model& model) {
     for (int k = i + 1; k < model.joints[i].subtree_end; ++k)
       if (model.joints[k].parent < i) throw std::logic_error("model joints are not in depth-first order");
   if (model.bodies.size() != model.joints.size()) throw std::logic_error("one body per joint expected");
+  auto check_body = [&model](const BodyMass& b) {
+    if (!(b.mass >= 0 && std::isfinite(b.mass)) || !b.com.allFinite())
+      throw InputError("robot '" + model.name + "': a body mass or centre of mass that is not a finite number");
+  };
+  check_body(model.root_body);
+  for (const BodyMass& b : model.bodies) check_body(b);
 }
 
 Data make_data(const Model& model) {

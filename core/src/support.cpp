@@ -33,6 +33,9 @@ Vec2 area_centroid(const std::vector<Vec2>& v) {
 }  // namespace
 
 SupportPolygon convex_support(std::vector<Vec2> points) {
+  // Fewer than three points bound no area: no support polygon, so no balance objective (a robot
+  // without soles, e.g. a fixed-base arm).
+  if (points.size() < 3) return {};
   std::sort(points.begin(), points.end(), [](const Vec2& a, const Vec2& b) {
     return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
   });

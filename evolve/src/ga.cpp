@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numeric>
 #include <sstream>
 
@@ -115,12 +116,27 @@ Json evaluation_state_json(const Evaluation& e) {
           {"metrics", metrics_json(e.mean)}, {"fitness_by_kind", e.fitness_by_kind}};
 }
 
-Evaluation evaluation_from_json(const Json& j) {
-  const Json& m = j.at("metrics");
-  return {j.at("fitness").get<double>(), j.at("worst").get<double>(), j.at("episodes").get<int>(), j.at("reached").get<int>(),
-          {m.at("time_s").get<double>(), m.at("distance_m").get<double>(), m.at("energy_J").get<double>(),
-           m.at("smoothness").get<double>()},
-          j.at("fitness_by_kind").get<std::array<double, 3>>()};
+// Every number finite, every count an integer within its range; `where` names the object.
+Evaluation evaluation_from_json(const Json& j, const std::string& where) {
+  require_object(j, where, {"fitness", "worst", "episodes", "reached", "metrics", "fitness_by_kind"});
+  auto number = [&](const Json& object, const char* key, const std::string& at) {
+    return finite_number(required(object, key, at), key_path(at, key));
+  };
+  Evaluation e;
+  e.fitness = number(j, "fitness", where);
+  e.worst = number(j, "worst", where);
+  e.episodes = static_cast<int>(integer_within(required(j, "episodes", where), key_path(where, "episodes"), 0, kMaxEpisodes));
+  e.reached = static_cast<int>(integer_within(required(j, "reached", where), key_path(where, "reached"), 0, e.episodes));
+  const std::string metrics_where = key_path(where, "metrics");
+  const Json& m = required(j, "metrics", where);
+  require_object(m, metrics_where, {"time_s", "distance_m", "energy_J", "smoothness"});
+  e.mean = {number(m, "time_s", metrics_where), number(m, "distance_m", metrics_where), number(m, "energy_J", metrics_where),
+            number(m, "smoothness", metrics_where)};
+  const std::string kinds_where = key_path(where, "fitness_by_kind");
+  const Json& kinds = array(required(j, "fitness_by_kind", where), kinds_where, "3 numbers");
+  if (kinds.size() != 3) throw InputError(kinds_where + ": expected 3 numbers, got " + shown(kinds));
+  for (std::size_t k = 0; k < 3; ++k) e.fitness_by_kind[k] = finite_number(kinds[k], kinds_where + "[" + std::to_string(k) + "]");
+  return e;
 }
 
 Json individual_json(const Individual& i) { return {{"genes", i.genes}, {"evaluation", evaluation_state_json(i.evaluation)}}; }
@@ -140,22 +156,102 @@ Json ga_state_json(const GaState& s) {
 }
 
 GaState ga_state_from_json(const Json& j, const std::string& where) {
-  try {
-    GaState s;
-    s.generation = j.at("generation").get<int>();
-    s.evaluations = j.at("evaluations").get<long>();
-    s.stalled = j.at("stalled").get<int>();
-    std::istringstream rng(j.at("rng").get<std::string>());
-    rng >> s.rng;
-    if (!rng) throw InputError(where + ": rng: not a generator state");
-    for (const Json& i : j.at("population")) s.population.push_back({i.at("genes").get<Genes>(), evaluation_from_json(i.at("evaluation"))});
-    for (const Json& r : j.at("history"))
-      s.history.push_back({r.at("generation").get<int>(), r.at("evaluations").get<long>(), r.at("best").get<double>(),
-                           r.at("mean").get<double>(), evaluation_from_json(r.at("champion"))});
-    return s;
-  } catch (const Json::exception& e) {
-    throw InputError(where + ": not a jointly checkpoint (" + e.what() + ")");
+  require_object(j, where, {"generation", "evaluations", "stalled", "rng", "population", "history"});
+  auto integer = [&](const Json& object, const char* key, const std::string& at, long long high) {
+    return integer_within(required(object, key, at), key_path(at, key), 0, high);
+  };
+  GaState s;
+  s.generation = static_cast<int>(integer(j, "generation", where, std::numeric_limits<int>::max()));
+  s.evaluations = static_cast<long>(integer(j, "evaluations", where, std::numeric_limits<long>::max()));
+  s.stalled = static_cast<int>(integer(j, "stalled", where, s.generation));
+  std::istringstream rng(text(required(j, "rng", where), key_path(where, "rng")));
+  rng >> s.rng;
+  if (!rng) throw InputError(key_path(where, "rng") + ": not a generator state");
+  const std::string population_where = key_path(where, "population");
+  const Json& population = array(required(j, "population", where), population_where, "individuals");
+  for (std::size_t k = 0; k < population.size(); ++k) {
+    const std::string at = key_path(population_where, "[" + std::to_string(k) + "]");
+    require_object(population[k], at, {"genes", "evaluation"});
+    const std::string genes_where = key_path(at, "genes");
+    Individual i;
+    for (const Json& g : array(required(population[k], "genes", at), genes_where, "numbers"))
+      i.genes.push_back(finite_number(g, genes_where + "[" + std::to_string(i.genes.size()) + "]"));
+    i.evaluation = evaluation_from_json(required(population[k], "evaluation", at), key_path(at, "evaluation"));
+    s.population.push_back(std::move(i));
   }
+  const std::string history_where = key_path(where, "history");
+  const Json& history = array(required(j, "history", where), history_where, "generation records");
+  for (std::size_t k = 0; k < history.size(); ++k) {
+    const std::string at = key_path(history_where, "[" + std::to_string(k) + "]");
+    const Json& r = history[k];
+    require_object(r, at, {"generation", "evaluations", "best", "mean", "champion"});
+    s.history.push_back({static_cast<int>(integer(r, "generation", at, std::numeric_limits<int>::max())),
+                         static_cast<long>(integer(r, "evaluations", at, std::numeric_limits<long>::max())),
+                         finite_number(required(r, "best", at), key_path(at, "best")),
+                         finite_number(required(r, "mean", at), key_path(at, "mean")),
+                         evaluation_from_json(required(r, "champion", at), key_path(at, "champion"))});
+  }
+  return s;
+}
+
+namespace {
+
+// Evaluations made once `generation` generations are done: the first population, then the
+// children of each generation.
+long evaluations_after(const GaSettings& settings, long generation) {
+  return settings.population + generation * (settings.population - std::clamp(settings.elites, 0, settings.population));
+}
+
+void check_state(const GaState& s, const std::string& where, const GaSettings& settings, const GainProblem& problem) {
+  auto refuse = [&where](const std::string& key, const std::string& why) { throw InputError(key_path(where, key) + ": " + why); };
+  if (s.generation > settings.generations)
+    refuse("generation", std::to_string(s.generation) + " is beyond the run's " + std::to_string(settings.generations) + " generations");
+  if (s.evaluations != evaluations_after(settings, s.generation))
+    refuse("evaluations", "a run at generation " + std::to_string(s.generation) + " has made " +
+                              std::to_string(evaluations_after(settings, s.generation)) + ", not " + std::to_string(s.evaluations));
+  if (s.population.size() != static_cast<std::size_t>(settings.population))
+    refuse("population", "expected " + std::to_string(settings.population) + " individuals, got " + std::to_string(s.population.size()));
+  for (std::size_t k = 0; k < s.population.size(); ++k) {
+    const std::string at = "population[" + std::to_string(k) + "]";
+    const Individual& i = s.population[k];
+    if (i.genes.size() != problem.dimension())
+      refuse(at + ".genes", "expected " + std::to_string(problem.dimension()) + " genes, got " + std::to_string(i.genes.size()));
+    for (std::size_t g = 0; g < i.genes.size(); ++g)
+      if (i.genes[g] < problem.lower() || i.genes[g] > problem.upper())
+        refuse(at + ".genes[" + std::to_string(g) + "]", "not " + range_words(problem.lower(), problem.upper()));
+    if (k > 0 && i.evaluation.fitness < s.population[k - 1].evaluation.fitness)
+      refuse(at + ".evaluation.fitness", "the population is not sorted by fitness, the champion first");
+  }
+  if (s.history.size() != static_cast<std::size_t>(s.generation) + 1)
+    refuse("history", "expected " + std::to_string(s.generation + 1) + " records, got " + std::to_string(s.history.size()));
+  for (std::size_t k = 0; k < s.history.size(); ++k) {
+    const std::string at = "history[" + std::to_string(k) + "]";
+    if (s.history[k].generation != static_cast<int>(k)) refuse(at + ".generation", "expected " + std::to_string(k));
+    if (s.history[k].evaluations != evaluations_after(settings, static_cast<long>(k)))
+      refuse(at + ".evaluations", "expected " + std::to_string(evaluations_after(settings, static_cast<long>(k))));
+  }
+  if (s.history.back().best != s.population.front().evaluation.fitness)
+    refuse("history", "its last best fitness is not the champion's");
+}
+
+}  // namespace
+
+Json ga_checkpoint_json(const GaState& state, const Json& config) {
+  return {{"format", kCheckpointFormat}, {"config", config}, {"state", ga_state_json(state)}};
+}
+
+GaState read_ga_checkpoint(const Json& checkpoint, const std::string& where, const Json& config, const GaSettings& settings,
+                           const GainProblem& problem) {
+  const auto format = checkpoint.is_object() ? checkpoint.find("format") : checkpoint.end();
+  if (!checkpoint.is_object() || format == checkpoint.end() || *format != kCheckpointFormat)
+    throw InputError(where + ": not a jointly GA checkpoint (no \"format\": \"" + std::string(kCheckpointFormat) + "\")");
+  require_object(checkpoint, where, {"format", "config", "state"});
+  if (required(checkpoint, "config", where) != config)
+    throw InputError(where + ": written by a different config or seed; run without --resume, or with the same config");
+  const std::string state_where = key_path(where, "state");
+  GaState s = ga_state_from_json(required(checkpoint, "state", where), state_where);
+  check_state(s, state_where, settings, problem);
+  return s;
 }
 
 }  // namespace jointly

@@ -10,27 +10,27 @@ Scenario read_scenario(const Json& json, const std::string& where) {
   if (json.contains("name")) s.name = text(json["name"], key_path(where, "name"));
   if (json.contains("start_posture")) s.start_posture = text(json["start_posture"], key_path(where, "start_posture"));
   const std::string targets_where = key_path(where, "targets");
-  const Json& targets = required(json, "targets", where);
-  if (!targets.is_array() || targets.empty()) throw InputError(targets_where + ": expected a non-empty list of [x, y, z]");
+  const Json& targets = array(required(json, "targets", where), targets_where, "[x, y, z]");
+  if (targets.empty() || targets.size() > kMaxTargets)
+    throw InputError(targets_where + ": expected 1 to " + std::to_string(kMaxTargets) + " targets, got " + std::to_string(targets.size()));
   for (std::size_t k = 0; k < targets.size(); ++k)
     s.targets.push_back(vec3(targets[k], key_path(targets_where, "[" + std::to_string(k) + "]")));
   if (json.contains("failure_sets")) {
     const std::string at = key_path(where, "failure_sets");
-    if (!json["failure_sets"].is_array()) throw InputError(at + ": expected a list of lists of joint names");
-    for (std::size_t k = 0; k < json["failure_sets"].size(); ++k) {
+    const Json& sets = array(json["failure_sets"], at, "lists of joint names");
+    if (sets.size() > kMaxFailureSets)
+      throw InputError(at + ": at most " + std::to_string(kMaxFailureSets) + " failure sets, got " + std::to_string(sets.size()));
+    for (std::size_t k = 0; k < sets.size(); ++k) {
       const std::string set_where = key_path(at, "[" + std::to_string(k) + "]");
-      const Json& set = json["failure_sets"][k];
-      if (!set.is_array()) throw InputError(set_where + ": expected a list of joint names");
+      const Json& set = array(sets[k], set_where, "joint names");
       std::vector<std::string> names;
       for (std::size_t n = 0; n < set.size(); ++n) names.push_back(text(set[n], key_path(set_where, "[" + std::to_string(n) + "]")));
       s.failure_sets.push_back(names);
     }
   }
-  read_integer(json, "max_cycles", where, 1, s.episode.max_cycles);
-  if (json.contains("tolerance")) {
-    s.episode.tolerance = finite_number(json["tolerance"], key_path(where, "tolerance"));
-    if (s.episode.tolerance <= 0) throw InputError(key_path(where, "tolerance") + ": must be positive");
-  }
+  read_integer(json, "max_cycles", where, 1, kMaxCycles, s.episode.max_cycles);
+  if (json.contains("tolerance"))
+    s.episode.tolerance = number_within(json["tolerance"], key_path(where, "tolerance"), kMinTolerance, kMaxLength);
   return s;
 }
 

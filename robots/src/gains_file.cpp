@@ -6,6 +6,8 @@
 
 namespace jointly {
 
+double gain(const Json& value, const std::string& where) { return number_within(value, where, 0, kMaxGain); }
+
 Gains with_joint_gains(const Robot& robot, Gains gains, const Json& joints, const std::string& where) {
   if (!joints.is_object()) throw InputError(where + ": expected {joint: {alpha_target, alpha_com}}");
   for (const auto& [name, g] : joints.items()) {
@@ -15,9 +17,7 @@ Gains with_joint_gains(const Robot& robot, Gains gains, const Json& joints, cons
     require_object(g, at, {"alpha_target", "alpha_com"});
     for (auto [key, target] : {std::pair{"alpha_target", &gains.alpha_target}, std::pair{"alpha_com", &gains.alpha_com}}) {
       if (!g.contains(key)) continue;
-      const double v = finite_number(g[key], key_path(at, key));
-      if (v < 0) throw InputError(key_path(at, key) + ": a gain cannot be negative");
-      (*target)[i] = v;
+      (*target)[i] = gain(g[key], key_path(at, key));
     }
   }
   return gains;

@@ -3,20 +3,57 @@
 #include <jointly/core/error.hpp>
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
 #include <fstream>
 
 namespace jointly {
+namespace {
 
-Json read_json_file(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError(path + ": cannot open the file");
+std::string mebibytes(std::size_t bytes) { return std::to_string(bytes >> 20) + " MiB"; }
+
+// Thrown from inside the parser when the text nests too deep; turned into an InputError outside.
+struct TooDeep {};
+
+}  // namespace
+
+std::string read_input_file(const std::string& path, std::size_t max_bytes) {
+  std::error_code ec;
+  const auto status = std::filesystem::status(path, ec);  // follows symlinks; a loop is an error
+  if (ec) throw InputError(path + ": cannot open the file (" + ec.message() + ")");
+  if (std::filesystem::is_directory(status)) throw InputError(path + ": is a directory, not a file");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path + ": cannot open the file (" + std::strerror(errno) + ")");
+  // Read in blocks up to the limit, so that an endless file (/dev/zero, a pipe) stops there.
+  std::string content;
+  char block[1 << 16];
+  while (in.read(block, sizeof block) || in.gcount() > 0) {
+    content.append(block, static_cast<std::size_t>(in.gcount()));
+    if (content.size() > max_bytes) throw InputError(path + ": larger than the limit of " + mebibytes(max_bytes));
+  }
+  if (in.bad()) throw InputError(path + ": cannot read the file");
+  return content;
+}
+
+Json parse_json_text(std::string_view text, const std::string& where) {
+  const Json::parser_callback_t limit_depth = [](int depth, Json::parse_event_t event, Json&) {
+    if ((event == Json::parse_event_t::object_start || event == Json::parse_event_t::array_start) && depth >= kMaxJsonDepth)
+      throw TooDeep{};
+    return true;
+  };
   try {
-    return Json::parse(in);
-  } catch (const Json::parse_error& e) {
-    throw InputError(path + ": not valid JSON (" + e.what() + ")");
+    return Json::parse(text.begin(), text.end(), limit_depth);
+  } catch (const TooDeep&) {
+    throw InputError(where + ": nested deeper than " + std::to_string(kMaxJsonDepth) + " arrays and objects");
+  } catch (const Json::exception& e) {  // syntax errors, and numbers beyond double range
+    throw InputError(where + ": not valid JSON (" + e.what() + ")");
   }
 }
+
+Json read_json_file(const std::string& path) { return parse_json_text(read_input_file(path, kMaxJsonBytes), path); }
 
 std::string key_path(const std::string& where, std::string_view key) {
   // "file.json: a.b[2].c": the file, then the path of keys inside it.
@@ -25,8 +62,23 @@ std::string key_path(const std::string& where, std::string_view key) {
   return where + "." + std::string(key);
 }
 
+std::string shown(const Json& value) {
+  constexpr std::size_t kShown = 60;
+  std::string s = value.dump(-1, ' ', false, Json::error_handler_t::replace);
+  if (s.size() > kShown) s = s.substr(0, kShown) + "...";
+  return s;
+}
+
+std::string number_text(double v) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.10g", v);
+  return buffer;
+}
+
+std::string range_words(double low, double high) { return "from " + number_text(low) + " to " + number_text(high); }
+
 void require_object(const Json& object, const std::string& where, std::initializer_list<std::string_view> allowed) {
-  if (!object.is_object()) throw InputError(where + ": expected an object, got " + object.dump());
+  if (!object.is_object()) throw InputError(where + ": expected an object, got " + shown(object));
   for (const auto& [key, value] : object.items())
     if (std::find(allowed.begin(), allowed.end(), key) == allowed.end())
       throw InputError(key_path(where, key) + ": unknown key");
@@ -38,35 +90,50 @@ const Json& required(const Json& object, std::string_view key, const std::string
   return *it;
 }
 
+const Json& array(const Json& value, const std::string& where, std::string_view what) {
+  if (!value.is_array()) throw InputError(where + ": expected a list of " + std::string(what) + ", got " + shown(value));
+  return value;
+}
+
 double finite_number(const Json& value, const std::string& where) {
-  if (!value.is_number()) throw InputError(where + ": expected a number, got " + value.dump());
+  if (!value.is_number()) throw InputError(where + ": expected a number, got " + shown(value));
   const double v = value.get<double>();
   if (!std::isfinite(v)) throw InputError(where + ": not a finite number");
   return v;
 }
 
+double number_within(const Json& value, const std::string& where, double low, double high) {
+  const double v = finite_number(value, where);
+  if (v < low || v > high) throw InputError(where + ": must be " + range_words(low, high) + ", got " + shown(value));
+  return v;
+}
+
 std::string text(const Json& value, const std::string& where) {
-  if (!value.is_string()) throw InputError(where + ": expected a string, got " + value.dump());
+  if (!value.is_string()) throw InputError(where + ": expected a string, got " + shown(value));
   return value.get<std::string>();
 }
 
 Vec3 vec3(const Json& value, const std::string& where) {
-  if (!value.is_array() || value.size() != 3) throw InputError(where + ": expected [x, y, z], got " + value.dump());
-  return {finite_number(value[0], where + "[0]"), finite_number(value[1], where + "[1]"),
-          finite_number(value[2], where + "[2]")};
-}
-
-long integer_at_least(const Json& value, const std::string& where, long minimum) {
-  if (!value.is_number_integer()) throw InputError(where + ": expected an integer, got " + value.dump());
-  const long v = value.get<long>();
-  if (v < minimum) throw InputError(where + ": must be at least " + std::to_string(minimum) + ", got " + value.dump());
+  if (!value.is_array() || value.size() != 3) throw InputError(where + ": expected [x, y, z], got " + shown(value));
+  Vec3 v;
+  for (int k = 0; k < 3; ++k) v[k] = number_within(value[k], where + "[" + std::to_string(k) + "]", -kMaxLength, kMaxLength);
   return v;
 }
 
-Vec2 interval(const Json& value, const std::string& where) {
-  if (!value.is_array() || value.size() != 2) throw InputError(where + ": expected [low, high], got " + value.dump());
-  const Vec2 v{finite_number(value[0], where + "[0]"), finite_number(value[1], where + "[1]")};
-  if (!(v[0] < v[1])) throw InputError(where + ": low must be below high, got " + value.dump());
+long long integer_within(const Json& value, const std::string& where, long long minimum, long long maximum) {
+  if (!value.is_number_integer()) throw InputError(where + ": expected an integer, got " + shown(value));
+  // An unsigned value beyond long long is above any maximum; the others are read at full width.
+  const bool too_big = value.is_number_unsigned() && value.get<unsigned long long>() > static_cast<unsigned long long>(maximum);
+  if (too_big || value.get<long long>() < minimum || value.get<long long>() > maximum)
+    throw InputError(where + ": must be an integer from " + std::to_string(minimum) + " to " + std::to_string(maximum) +
+                     ", got " + shown(value));
+  return value.get<long long>();
+}
+
+Vec2 interval(const Json& value, const std::string& where, double minimum, double maximum) {
+  if (!value.is_array() || value.size() != 2) throw InputError(where + ": expected [low, high], got " + shown(value));
+  const Vec2 v{number_within(value[0], where + "[0]", minimum, maximum), number_within(value[1], where + "[1]", minimum, maximum)};
+  if (!(v[0] < v[1])) throw InputError(where + ": low must be below high, got " + shown(value));
   return v;
 }
 

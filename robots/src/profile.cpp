@@ -32,7 +32,8 @@ std::vector<Sole> read_soles(const ProfileSource& p) {
   const auto it = p.json.find("soles");
   if (it == p.json.end()) return soles;
   const std::string where = key_path(p.where, "soles");
-  if (!it->is_array()) throw InputError(where + ": expected a list of soles");
+  if (array(*it, where, "soles").size() > kMaxSoles)
+    throw InputError(where + ": at most " + std::to_string(kMaxSoles) + " soles, got " + std::to_string(it->size()));
   for (std::size_t k = 0; k < it->size(); ++k) {
     const std::string at = key_path(where, "[" + std::to_string(k) + "]");
     const Json& s = (*it)[k];
@@ -83,15 +84,6 @@ void read_hand(const ProfileSource& p, Robot& robot) {
   robot.hand = {link.body, link.offset.act(point)};
 }
 
-void check_within_limits(const Robot& robot, const Eigen::VectorXd& q, const std::string& where) {
-  for (int i = 0; i < robot.model.size(); ++i) {
-    const JointModel& j = robot.model.joints[i];
-    if (q[i] < j.lower || q[i] > j.upper)
-      throw InputError(key_path(where, j.name) + ": " + std::to_string(q[i]) + " is outside the joint's limits [" +
-                       std::to_string(j.lower) + ", " + std::to_string(j.upper) + "]");
-  }
-}
-
 void read_postures(const ProfileSource& p, Robot& robot) {
   robot.postures["zero"] = zero_posture(robot.model);
   const auto it = p.json.find("postures");
@@ -100,9 +92,7 @@ void read_postures(const ProfileSource& p, Robot& robot) {
     if (!it->is_object()) throw InputError(where + ": expected {name: {joint: value}}");
     for (const auto& [name, values] : it->items()) {
       const std::string at = key_path(where, name);
-      const Eigen::VectorXd q = with_joint_values(robot, zero_posture(robot.model), values, at);
-      check_within_limits(robot, q, at);
-      robot.postures[name] = q;
+      robot.postures[name] = with_joint_values(robot, zero_posture(robot.model), values, at);
     }
   }
   if (p.json.contains("start_posture")) {
@@ -122,8 +112,8 @@ void read_default_gains(const ProfileSource& p, Robot& robot) {
   }
   const std::string where = key_path(p.where, "default_gains");
   require_object(*it, where, {"alpha_target", "alpha_com", "joints"});
-  if (it->contains("alpha_target")) alpha_target = finite_number((*it)["alpha_target"], key_path(where, "alpha_target"));
-  if (it->contains("alpha_com")) alpha_com = finite_number((*it)["alpha_com"], key_path(where, "alpha_com"));
+  if (it->contains("alpha_target")) alpha_target = gain((*it)["alpha_target"], key_path(where, "alpha_target"));
+  if (it->contains("alpha_com")) alpha_com = gain((*it)["alpha_com"], key_path(where, "alpha_com"));
   robot.default_gains = uniform_gains(robot.model, alpha_target, alpha_com);
   if (it->contains("joints"))
     robot.default_gains = with_joint_gains(robot, robot.default_gains, (*it)["joints"], key_path(where, "joints"));
@@ -165,23 +155,25 @@ ProfileSource profile_source(const std::string& robot, const std::optional<std::
 }
 
 urdf::ModelInterfaceSharedPtr robot_urdf(const std::string& robot, const ProfileSource& p, std::string& source) {
-  if (robot == "hrp2") {
+  source = robot;
+  if (source.empty()) {
+    const auto urdf = p.json.find("urdf");
+    source = urdf == p.json.end() ? "hrp2" : (p.dir / text(*urdf, key_path(p.where, "urdf"))).string();
+  }
+  if (source == "hrp2") {
     source = "hrp2.urdf (built in)";
     return parse_urdf(std::string(builtin_hrp2_urdf()), source);
   }
-  source = robot;
-  if (robot.empty() && p.json.contains("urdf"))
-    source = (p.dir / text(p.json["urdf"], key_path(p.where, "urdf"))).string();
-  if (source.empty()) throw InputError("no robot given: name a URDF file or 'hrp2'");
   return read_urdf_file(source);
 }
 
 }  // namespace
 
 Robot load_robot(const std::string& robot_name, const std::optional<std::string>& profile_path) {
-  const ProfileSource p = profile_source(robot_name, profile_path);
+  const std::string name = robot_name.empty() && !profile_path ? "hrp2" : robot_name;
+  const ProfileSource p = profile_source(name, profile_path);
   std::string source;
-  const auto urdf = robot_urdf(robot_name, p, source);
+  const auto urdf = robot_urdf(name, p, source);
   Robot robot;
   robot.soles = read_soles(p);
   for (const Sole& s : robot.soles)
@@ -205,8 +197,13 @@ Eigen::VectorXd with_joint_values(const Robot& robot, Eigen::VectorXd q, const J
   if (!values.is_object()) throw InputError(where + ": expected {joint name: value}");
   for (const auto& [name, value] : values.items()) {
     const int i = robot.model.joint_index(name);
-    if (i < 0) throw InputError(key_path(where, name) + ": no joint of that name in the robot");
-    q[i] = finite_number(value, key_path(where, name));
+    const std::string at = key_path(where, name);
+    if (i < 0) throw InputError(at + ": no joint of that name in the robot");
+    const JointModel& j = robot.model.joints[i];
+    q[i] = finite_number(value, at);
+    if (q[i] < j.lower || q[i] > j.upper)
+      throw InputError(at + ": " + number_text(q[i]) + " is outside the joint's limits [" + number_text(j.lower) + ", " +
+                       number_text(j.upper) + "]");
   }
   return q;
 }

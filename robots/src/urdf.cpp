@@ -1,16 +1,17 @@
 #include <jointly/robots/urdf.hpp>
 
 #include <jointly/core/error.hpp>
+#include <jointly/robots/json_input.hpp>
 
 #include <console_bridge/console.h>
 #include <urdf_parser/urdf_parser.h>
 
 #include <Eigen/Geometry>
+#include <cctype>
 #include <cmath>
-#include <fstream>
 #include <limits>
 #include <mutex>
-#include <sstream>
+#include <set>
 
 namespace jointly {
 namespace {
@@ -35,15 +36,148 @@ std::string joint_where(const std::string& source, const std::string& joint) {
   return source + ": joint '" + joint + "'";
 }
 
-// The URDF link graph walked from the new root, building bodies as it goes.
+// What every URDF must satisfy before urdfdom sees it: a bounded shape, so that its recursive XML
+// parser neither overflows nor crawls. A lexical scan: comments, CDATA, declarations and quoted
+// attribute values are skipped, the rest counts start and end tags.
+void check_xml_shape(const std::string& xml, const std::string& source) {
+  int depth = 0;
+  std::size_t joints = 0;
+  auto skip_past = [&xml](std::size_t from, std::string_view end) {
+    const std::size_t at = xml.find(end, from);
+    return at == std::string::npos ? xml.size() : at + end.size();
+  };
+  for (std::size_t i = xml.find('<'); i < xml.size(); i = xml.find('<', i)) {
+    if (xml.compare(i, 4, "<!--") == 0) {
+      i = skip_past(i, "-->");
+    } else if (xml.compare(i, 9, "<![CDATA[") == 0) {
+      i = skip_past(i, "]]>");
+    } else if (xml.compare(i, 2, "<?") == 0 || xml.compare(i, 2, "<!") == 0) {
+      i = skip_past(i, ">");
+    } else {
+      std::size_t end = i + 1;
+      for (char quote = 0; end < xml.size() && (quote || xml[end] != '>'); ++end)
+        if (quote ? xml[end] == quote : xml[end] == '"' || xml[end] == '\'')
+          quote = quote ? 0 : xml[end];
+      if (end >= xml.size()) return;  // unterminated: the parser says so
+      if (xml[i + 1] == '/') {
+        --depth;
+      } else {
+        const bool is_joint = xml.compare(i + 1, 5, "joint") == 0 && !std::isalnum(static_cast<unsigned char>(xml[i + 6])) &&
+                              xml[i + 6] != '_';
+        if (depth == 1 && is_joint && ++joints > kMaxJoints)
+          throw InputError(source + ": more than " + std::to_string(kMaxJoints) + " joints");
+        if (xml[end - 1] != '/' && ++depth > kMaxXmlDepth)
+          throw InputError(source + ": XML nested deeper than " + std::to_string(kMaxXmlDepth) + " elements");
+      }
+      i = end + 1;
+    }
+  }
+}
+
+// Names end up in messages and JSON outputs: they must be text.
+void check_name(const std::string& name, const std::string& where) {
+  bool control = name.empty();
+  for (unsigned char c : name) control = control || c < 0x20 || c == 0x7f;
+  try {
+    (void)Json(name).dump();
+  } catch (const Json::exception&) {
+    control = true;
+  }
+  if (control) throw InputError(where + ": a name must be non-empty UTF-8 text without control characters");
+}
+
+void check_within(double v, double low, double high, const std::string& where) {
+  if (!(v >= low && v <= high)) throw InputError(where + ": " + number_text(v) + " is not " + range_words(low, high));
+}
+
+void check_pose(const urdf::Pose& pose, const std::string& where) {
+  for (double v : {pose.position.x, pose.position.y, pose.position.z}) check_within(v, -kMaxLength, kMaxLength, where + " origin xyz");
+  const double norm2 = pose.rotation.x * pose.rotation.x + pose.rotation.y * pose.rotation.y +
+                       pose.rotation.z * pose.rotation.z + pose.rotation.w * pose.rotation.w;
+  if (!(std::abs(norm2 - 1) < 1e-6)) throw InputError(where + " origin rpy: not a finite rotation");
+}
+
+void check_link(const urdf::Link& link, const std::string& source) {
+  const std::string where = source + ": link '" + link.name + "'";
+  check_name(link.name, where);
+  if (!link.inertial) return;
+  const urdf::Inertial& in = *link.inertial;
+  check_within(in.mass, 0, kMaxMass, where + " mass");
+  check_pose(in.origin, where + " inertial");
+  for (double v : {in.ixx, in.iyy, in.izz}) check_within(v, 0, kMaxMass * kMaxLength * kMaxLength, where + " inertia");
+  for (double v : {in.ixy, in.ixz, in.iyz})
+    check_within(v, -kMaxMass * kMaxLength * kMaxLength, kMaxMass * kMaxLength * kMaxLength, where + " inertia");
+}
+
+void check_joint(const urdf::Joint& joint, const std::string& source) {
+  const std::string where = joint_where(source, joint.name);
+  check_name(joint.name, where);
+  check_pose(joint.parent_to_joint_origin_transform, where);
+  if (joint.type == urdf::Joint::FIXED) return;
+  if (joint.mimic) throw InputError(where + " mimics '" + joint.mimic->joint_name + "': mimic joints are not supported");
+  if (joint.type != urdf::Joint::REVOLUTE && joint.type != urdf::Joint::CONTINUOUS && joint.type != urdf::Joint::PRISMATIC)
+    throw InputError(where + ": only revolute, continuous, prismatic and fixed joints are supported");
+  const Vec3 axis(joint.axis.x, joint.axis.y, joint.axis.z);
+  if (!axis.allFinite() || !(axis.norm() > 1e-12)) throw InputError(where + ": axis is zero or not finite");
+  if (joint.type != urdf::Joint::CONTINUOUS) {
+    if (!joint.limits) throw InputError(where + ": has no <limit>");
+    check_within(joint.limits->lower, -kMaxJointRange, kMaxJointRange, where + " lower limit");
+    check_within(joint.limits->upper, -kMaxJointRange, kMaxJointRange, where + " upper limit");
+    if (joint.limits->lower > joint.limits->upper) throw InputError(where + ": lower limit above upper limit");
+  }
+  if (joint.limits) check_within(joint.limits->velocity, 0, kMaxJointRange, where + " velocity limit");
+}
+
+// One tree: every link hangs from the root through its parent joints (urdfdom accepts a detached
+// loop of links, each the parent of the next, besides the tree).
+void check_one_tree(const urdf::ModelInterface& urdf, const std::string& source) {
+  std::size_t reached = 0;
+  std::set<std::string> seen;
+  for (std::vector<urdf::LinkConstSharedPtr> stack{urdf.getRoot()}; !stack.empty();) {
+    const urdf::LinkConstSharedPtr link = stack.back();
+    stack.pop_back();
+    if (!link || !seen.insert(link->name).second) continue;
+    ++reached;
+    for (const auto& child : link->child_links) stack.push_back(child);
+  }
+  if (reached == urdf.links_.size()) return;
+  std::string detached;
+  for (const auto& [name, link] : urdf.links_)
+    if (!seen.count(name)) detached += (detached.empty() ? "'" : ", '") + name + "'";
+  throw InputError(source + ": links " + detached + " do not hang from the root link '" + urdf.getRoot()->name +
+                   "': the links must form one tree");
+}
+
+void check_urdf(const urdf::ModelInterface& urdf, const std::string& source) {
+  check_name(urdf.getName(), source + ": robot name");
+  if (urdf.joints_.size() > kMaxJoints) throw InputError(source + ": more than " + std::to_string(kMaxJoints) + " joints");
+  double mass = 0;
+  for (const auto& [name, link] : urdf.links_) {
+    check_link(*link, source);
+    if (link->inertial) mass += link->inertial->mass;
+  }
+  for (const auto& [name, joint] : urdf.joints_) check_joint(*joint, source);
+  check_one_tree(urdf, source);
+  if (!(mass > 0)) throw InputError(source + ": the total mass is zero: no centre of mass");
+}
+
+// The URDF link graph walked from the new root, depth first, building bodies as it goes. The walk
+// keeps its own stack (a long chain must not exhaust the call stack), and visits links in the same
+// order as the recursion "a link, then each neighbour's walk" would.
 class TreeBuilder {
  public:
-  TreeBuilder(const urdf::ModelInterface& urdf, const std::string& source) : urdf_(urdf), source_(source) {}
+  explicit TreeBuilder(const urdf::ModelInterface& urdf) : urdf_(urdf) {}
 
   Model build(const urdf::LinkConstSharedPtr& root) {
     model_.name = urdf_.getName();
     model_.root_link = root->name;
-    visit(root, -1, Frame::Identity(), nullptr);
+    std::vector<Step> stack;
+    place(root, -1, Frame::Identity(), nullptr, stack);
+    while (!stack.empty()) {
+      const Step s = stack.back();
+      stack.pop_back();
+      cross(s, stack);
+    }
     model_.root_body = finish(root_moment_);
     for (const Moment& m : moments_) model_.bodies.push_back(finish(m));
     finalize_model(model_);
@@ -56,10 +190,22 @@ class TreeBuilder {
     Vec3 first = Vec3::Zero();
   };
 
+  // A joint still to cross: from a link on `body` (at `offset` in the body frame) to `next`;
+  // `reversed` when going from the URDF child to its parent.
+  struct Step {
+    const urdf::Joint* joint;
+    urdf::LinkConstSharedPtr next;
+    int body;
+    Frame offset;
+    bool reversed;
+  };
+
   static BodyMass finish(const Moment& m) { return {m.mass, m.mass > 0 ? Vec3(m.first / m.mass) : Vec3::Zero()}; }
 
-  // Places `link` on `body` with `offset` (link frame in body frame), then its neighbours.
-  void visit(const urdf::LinkConstSharedPtr& link, int body, const Frame& offset, const urdf::Joint* came_by) {
+  // Places `link` on `body` with `offset` (link frame in body frame), and stacks its neighbours
+  // (last first, so that the first is walked first).
+  void place(const urdf::LinkConstSharedPtr& link, int body, const Frame& offset, const urdf::Joint* came_by,
+             std::vector<Step>& stack) {
     model_.links.push_back({link->name, body, offset});
     if (link->inertial) {
       Moment& m = body < 0 ? root_moment_ : moments_[body];
@@ -67,61 +213,45 @@ class TreeBuilder {
       m.mass += mass;
       m.first += mass * offset.act(frame_of(link->inertial->origin).translation);
     }
-    for (const auto& joint : link->child_joints)
-      if (joint.get() != came_by) cross(*joint, urdf_.getLink(joint->child_link_name), body, offset, false);
     if (link->parent_joint && link->parent_joint.get() != came_by)
-      cross(*link->parent_joint, urdf_.getLink(link->parent_joint->parent_link_name), body, offset, true);
+      stack.push_back({link->parent_joint.get(), urdf_.getLink(link->parent_joint->parent_link_name), body, offset, true});
+    for (auto joint = link->child_joints.rbegin(); joint != link->child_joints.rend(); ++joint)
+      if (joint->get() != came_by) stack.push_back({joint->get(), urdf_.getLink((*joint)->child_link_name), body, offset, false});
   }
 
-  // Walks through `joint` to `next`; `reversed` when going from the URDF child to its parent.
-  void cross(const urdf::Joint& joint, const urdf::LinkConstSharedPtr& next, int body, const Frame& offset,
-             bool reversed) {
+  void cross(const Step& s, std::vector<Step>& stack) {
+    const urdf::Joint& joint = *s.joint;
     const Frame origin = frame_of(joint.parent_to_joint_origin_transform);
     if (joint.type == urdf::Joint::FIXED) {
-      visit(next, body, offset * (reversed ? origin.inverse() : origin), &joint);
+      place(s.next, s.body, s.offset * (s.reversed ? origin.inverse() : origin), &joint, stack);
       return;
     }
     JointModel j = moving_joint(joint);
-    j.parent = body;
+    j.parent = s.body;
     // Forward: child frame = offset * origin * motion(q). Reversed: parent frame =
     // offset * motion(q)^-1 * origin^-1, and motion(q)^-1 is the motion about -axis.
-    j.placement = reversed ? offset : offset * origin;
-    if (reversed) j.axis = -j.axis;
+    j.placement = s.reversed ? s.offset : s.offset * origin;
+    if (s.reversed) j.axis = -j.axis;
     const int index = model_.size();
     model_.joints.push_back(j);
     moments_.emplace_back();
-    visit(next, index, reversed ? origin.inverse() : Frame::Identity(), &joint);
+    place(s.next, index, s.reversed ? origin.inverse() : Frame::Identity(), &joint, stack);
   }
 
-  JointModel moving_joint(const urdf::Joint& joint) const {
-    const std::string where = joint_where(source_, joint.name);
-    if (joint.mimic) throw InputError(where + " mimics '" + joint.mimic->joint_name + "': mimic joints are not supported");
+  // A joint that check_urdf() has passed, as the agents see it.
+  static JointModel moving_joint(const urdf::Joint& joint) {
     JointModel j;
     j.name = joint.name;
-    const Vec3 axis(joint.axis.x, joint.axis.y, joint.axis.z);
-    if (!(axis.norm() > 1e-12) || !axis.allFinite()) throw InputError(where + ": axis is zero or not finite");
-    j.axis = axis.normalized();
-    switch (joint.type) {
-      case urdf::Joint::REVOLUTE:
-      case urdf::Joint::CONTINUOUS: j.type = JointType::revolute; break;
-      case urdf::Joint::PRISMATIC: j.type = JointType::prismatic; break;
-      default: throw InputError(where + ": only revolute, continuous, prismatic and fixed joints are supported");
-    }
+    j.axis = Vec3(joint.axis.x, joint.axis.y, joint.axis.z).normalized();
+    j.type = joint.type == urdf::Joint::PRISMATIC ? JointType::prismatic : JointType::revolute;
     const double inf = std::numeric_limits<double>::infinity();
-    j.lower = -inf;
-    j.upper = inf;
-    if (joint.type != urdf::Joint::CONTINUOUS) {
-      if (!joint.limits) throw InputError(where + ": has no <limit>");
-      j.lower = joint.limits->lower;
-      j.upper = joint.limits->upper;
-      if (!(j.lower <= j.upper)) throw InputError(where + ": lower limit above upper limit");
-    }
+    j.lower = joint.type == urdf::Joint::CONTINUOUS ? -inf : joint.limits->lower;
+    j.upper = joint.type == urdf::Joint::CONTINUOUS ? inf : joint.limits->upper;
     if (joint.limits && joint.limits->velocity > 0) j.max_speed = joint.limits->velocity;
     return j;
   }
 
   const urdf::ModelInterface& urdf_;
-  const std::string& source_;
   Model model_;
   Moment root_moment_;
   std::vector<Moment> moments_;
@@ -135,6 +265,7 @@ Frame frame_of(const urdf::Pose& pose) {
 }
 
 urdf::ModelInterfaceSharedPtr parse_urdf(const std::string& xml, const std::string& source) {
+  check_xml_shape(xml, source);
   static std::mutex parser_mutex;  // console_bridge's handler is global
   std::lock_guard lock(parser_mutex);
   LastErrorHandler handler;
@@ -150,21 +281,18 @@ urdf::ModelInterfaceSharedPtr parse_urdf(const std::string& xml, const std::stri
     const std::string why = handler.last.empty() ? "not a valid URDF" : one_line(handler.last);
     throw InputError(source + ": " + why);
   }
+  check_urdf(*model, source);
   return model;
 }
 
 urdf::ModelInterfaceSharedPtr read_urdf_file(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError(path + ": cannot open the file");
-  std::stringstream text;
-  text << in.rdbuf();
-  return parse_urdf(text.str(), path);
+  return parse_urdf(read_input_file(path, kMaxUrdfBytes), path);
 }
 
 Model model_from_urdf(const urdf::ModelInterface& urdf, const std::string& source, const std::string& root_link) {
   const auto root = root_link.empty() ? urdf.getRoot() : urdf.getLink(root_link);
   if (!root) throw InputError(source + ": no link named '" + root_link + "'");
-  return TreeBuilder(urdf, source).build(root);
+  return TreeBuilder(urdf).build(root);
 }
 
 }  // namespace jointly

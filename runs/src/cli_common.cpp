@@ -2,13 +2,14 @@
 
 #include <jointly/core/error.hpp>
 
+#include <cerrno>
 #include <cmath>
 #include <cstdlib>
 
 namespace jointly {
 
 void add_robot_options(CLI::App& command, RobotOptions& options) {
-  command.add_option("--robot", options.robot, "'hrp2' (built in) or a URDF file")->capture_default_str();
+  command.add_option("--robot", options.robot, "'hrp2' (built in) or a URDF file; default: the profile's \"urdf\", else hrp2");
   command.add_option("--profile", options.profile, "robot profile (JSON): hand, soles, postures, default gains");
 }
 
@@ -16,17 +17,51 @@ Robot load_robot(const RobotOptions& options) {
   return load_robot(options.robot, options.profile.empty() ? std::nullopt : std::optional(options.profile));
 }
 
-double parse_number(const std::string& text, const std::string& where) {
+namespace {
+
+// The number `text` spells, if it spells one and nothing else.
+bool spelled_number(const std::string& text, double& v) {
   char* end = nullptr;
-  const double v = std::strtod(text.c_str(), &end);
-  if (text.empty() || end != text.c_str() + text.size() || !std::isfinite(v))
-    throw InputError(where + ": '" + text + "' is not a finite number");
+  v = std::strtod(text.c_str(), &end);
+  return !text.empty() && end == text.c_str() + text.size() && std::isfinite(v);
+}
+
+}  // namespace
+
+double parse_number(const std::string& text, const std::string& where, double low, double high) {
+  double v = 0;
+  if (!spelled_number(text, v)) throw InputError(where + ": '" + text + "' is not a finite number");
+  if (v < low || v > high) throw InputError(where + ": " + text + " is not " + range_words(low, high));
   return v;
 }
 
 Vec3 parse_point(const std::vector<std::string>& xyz, const std::string& where) {
   if (xyz.size() != 3) throw InputError(where + ": expected three numbers X Y Z");
-  return {parse_number(xyz[0], where), parse_number(xyz[1], where), parse_number(xyz[2], where)};
+  Vec3 p;
+  for (int k = 0; k < 3; ++k) p[k] = parse_number(xyz[k], where, -kMaxLength, kMaxLength);
+  return p;
+}
+
+CLI::Validator number_from(double low, double high) {
+  return {[low, high](std::string& text) -> std::string {
+            double v = 0;
+            if (!spelled_number(text, v) || v < low || v > high)
+              return "must be a number " + range_words(low, high) + ", got '" + text + "'";
+            return {};
+          },
+          "NUMBER " + range_words(low, high)};
+}
+
+CLI::Validator integer_from(long long low, long long high) {
+  return {[low, high](std::string& text) -> std::string {
+            char* end = nullptr;
+            errno = 0;
+            const long long v = std::strtoll(text.c_str(), &end, 10);
+            if (text.empty() || end != text.c_str() + text.size() || errno == ERANGE || v < low || v > high)
+              return "must be an integer from " + std::to_string(low) + " to " + std::to_string(high) + ", got '" + text + "'";
+            return {};
+          },
+          "INTEGER from " + std::to_string(low) + " to " + std::to_string(high)};
 }
 
 Json json_of(const Vec3& v) { return Json::array({v.x(), v.y(), v.z()}); }

@@ -11,16 +11,23 @@
 namespace jointly {
 
 struct RobotOptions {
-  std::string robot = "hrp2";
+  std::string robot;  // empty: the profile's "urdf", else hrp2
   std::string profile;
 };
 
 void add_robot_options(CLI::App& command, RobotOptions& options);
 Robot load_robot(const RobotOptions& options);
 
-// A number given on the command line; anything but a finite number is an InputError.
-double parse_number(const std::string& text, const std::string& where);
+// A number given on the command line; anything but a finite number within [low, high] is an
+// InputError naming `where` and the range.
+double parse_number(const std::string& text, const std::string& where, double low, double high);
+// A point X Y Z, each within +-kMaxLength.
 Vec3 parse_point(const std::vector<std::string>& xyz, const std::string& where);
+
+// Checks for CLI11 options: a finite number, or an integer (at full width), within a range that
+// the message says in words.
+CLI::Validator number_from(double low, double high);
+CLI::Validator integer_from(long long low, long long high);
 
 Json json_of(const Vec3& v);
 

@@ -5,6 +5,7 @@
 #include <jointly/fitness/fitness.hpp>
 #include <jointly/runs/commands.hpp>
 #include <jointly/runs/output.hpp>
+#include <jointly/runs/run_config.hpp>
 
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
@@ -20,6 +21,8 @@ namespace jointly {
 std::string_view builtin_heldout_scenario();
 
 namespace {
+
+namespace fs = std::filesystem;
 
 struct CompareCommand {
   RobotOptions robot;
@@ -72,7 +75,16 @@ void print_table(const std::string& scenario, const std::vector<Row>& rows) {
   }
 }
 
+// --out FILE names FILE.json and FILE.csv; FILE may end in either.
+fs::path output_base(const std::string& out) {
+  fs::path base(out);
+  if (base.extension() == ".json" || base.extension() == ".csv") base.replace_extension();
+  return base;
+}
+
 void run(const CompareCommand& c) {
+  const fs::path base = output_base(c.out);
+  if (!c.out.empty()) check_writable_file(base.string() + ".json");
   const Robot robot = load_robot(c.robot);
   const Scenario scenario = c.scenario_file.empty()
                                 ? read_scenario(Json::parse(builtin_heldout_scenario()), "built-in held-out scenario")
@@ -91,8 +103,8 @@ void run(const CompareCommand& c) {
   if (!c.out.empty()) {
     Json j = {{"scenario", scenario_json(scenario)}, {"rows", Json::array()}};
     for (const Row& r : rows) j["rows"].push_back(row_json(r));
-    write_json_atomically(c.out, j);
-    write_file_atomically(std::filesystem::path(c.out).replace_extension(".csv").string(), csv(rows));
+    const std::string json_path = base.string() + ".json";
+    write_files_atomically({{json_path, json_output_text(j, json_path)}, {base.string() + ".csv", csv(rows)}});
   }
   print_table(scenario.name, rows);
 }
@@ -106,8 +118,8 @@ void add_compare_command(CLI::App& app) {
   cmd->add_option("gains", options->gains_files, "alpha.json / gains files, or 'default' for the profile's gains")
       ->required();
   cmd->add_option("--scenario", options->scenario_file, "scenario (JSON); default: the built-in held-out HRP-2 set");
-  cmd->add_option("--out", options->out, "write FILE.json and FILE.csv");
-  cmd->add_option("--threads", options->threads, "evaluation threads")->capture_default_str()->check(CLI::PositiveNumber);
+  cmd->add_option("--out", options->out, "write FILE.json and FILE.csv, both or neither (FILE may end in .json or .csv)");
+  cmd->add_option("--threads", options->threads, "evaluation threads")->capture_default_str()->check(integer_from(1, kMaxThreads));
   cmd->callback([options] { run(*options); });
 }
 

@@ -1,5 +1,6 @@
 // `jointly evolve`: evolve the agents' gains on a scenario, with progress, checkpoints and the
 // champion exported as alpha.json.
+#include "cli_common.hpp"
 #include "progress.hpp"
 
 #include <jointly/core/error.hpp>
@@ -75,7 +76,8 @@ class GaRun {
   // Runs (or continues) the GA; false when paused before the end.
   bool run(bool resume, int pause_after, const Genes& start) {
     const fs::path checkpoint = dir_ / "checkpoint.json";
-    if (resume && fs::exists(checkpoint)) {
+    std::error_code ec;
+    if (resume && fs::exists(fs::symlink_status(checkpoint, ec))) {
       state_ = load(checkpoint.string());
     } else {
       if (resume) std::cerr << "jointly: no checkpoint in " << dir_.string() << ", starting afresh\n";
@@ -104,17 +106,10 @@ class GaRun {
   const GaState& state() const { return state_; }
 
  private:
-  void save(const std::string& path) const {
-    write_json_atomically(path, {{"format", "jointly-ga-checkpoint-1"}, {"config", result_config(c_)}, {"state", ga_state_json(state_)}});
-  }
+  void save(const std::string& path) const { write_json_atomically(path, ga_checkpoint_json(state_, result_config(c_))); }
 
   GaState load(const std::string& path) const {
-    const Json j = read_json_file(path);
-    if (!j.is_object() || j.value("format", "") != "jointly-ga-checkpoint-1")
-      throw InputError(path + ": not a jointly GA checkpoint");
-    if (j["config"] != result_config(c_))
-      throw InputError(path + ": written by a different config or seed; run without --resume, or with the same config");
-    return ga_state_from_json(j["state"], path);
+    return read_ga_checkpoint(read_json_file(path), path, result_config(c_), c_.ga, problem_);
   }
 
   const RunConfig& c_;
@@ -168,6 +163,7 @@ void run(EvolveCommand cmd) {
   std::error_code ec;
   fs::create_directories(dir, ec);
   if (ec) throw InputError(c.output + ": cannot create the output directory");
+  check_writable_directory(c.output);  // before the first evaluation, not at the first checkpoint
 
   const Genes start = problem.genes(robot.default_gains);
   std::vector<GenerationRecord> history;
@@ -184,8 +180,9 @@ void run(EvolveCommand cmd) {
     champion = run_nlopt(c, problem, start, history);
   }
   if (!c.polish.empty()) champion = polish(c, problem, champion, history);
-  write_file_atomically((dir / "history.csv").string(), history_csv(history));
-  write_json_atomically((dir / "alpha.json").string(), alpha_json(robot, c, problem, champion));
+  const std::string alpha_path = (dir / "alpha.json").string();
+  write_files_atomically({{(dir / "history.csv").string(), history_csv(history)},
+                          {alpha_path, json_output_text(alpha_json(robot, c, problem, champion), alpha_path)}});
   std::cout << "champion " << fitness_name(c.fitness) << " fitness " << champion.evaluation.fitness << " ("
             << champion.evaluation.reached << "/" << champion.evaluation.episodes << " episodes reached); wrote "
             << (dir / "alpha.json").string() << " and history.csv\n";
@@ -197,12 +194,13 @@ void add_evolve_command(CLI::App& app) {
   auto options = std::make_shared<EvolveCommand>();
   CLI::App* cmd = app.add_subcommand("evolve", "Evolve the agents' gains on a scenario (GA or NLopt)");
   cmd->add_option("--config", options->config_file, "run config (JSON); presets in runs/configs/")->required();
-  cmd->add_option("--seed", options->seed, "override the config's seed");
-  cmd->add_option("--threads", options->threads, "evaluation threads (the result does not depend on it)")->check(CLI::PositiveNumber);
+  cmd->add_option("--seed", options->seed, "override the config's seed")->check(integer_from(0, kMaxSeed));
+  cmd->add_option("--threads", options->threads, "evaluation threads (the result does not depend on it)")
+      ->check(integer_from(1, kMaxThreads));
   cmd->add_option("--out", options->out, "output directory (default: the config's)");
   cmd->add_flag("--resume", options->resume, "continue from the output directory's checkpoint");
   cmd->add_option("--pause-after", options->pause_after, "stop after N generations, leaving a checkpoint to --resume")
-      ->check(CLI::PositiveNumber);
+      ->check(integer_from(1, kMaxGenerations));
   cmd->callback([options] { run(*options); });
 }
 

@@ -2,6 +2,7 @@
 #include "cli_common.hpp"
 
 #include <jointly/core/episode.hpp>
+#include <jointly/fitness/scenario.hpp>
 #include <jointly/runs/commands.hpp>
 #include <jointly/runs/output.hpp>
 
@@ -70,6 +71,7 @@ Json trace_json(const Robot& robot, const Episode& e) {
 
 void run(ReachCommand c) {
   const Vec3 target = parse_point(c.target, "--target");
+  if (!c.out_file.empty()) check_writable_file(c.out_file);
   const Robot robot = load_robot(c.robot);
   const Gains gains = c.alpha_file.empty() ? robot.default_gains : read_gains(robot, c.alpha_file);
   const std::vector<int> failed = joint_indices(robot, c.failed, "--fail");
@@ -87,7 +89,7 @@ void run(ReachCommand c) {
     write_json_atomically(c.out_file, full);
   }
   if (c.json) {
-    std::cout << summary.dump(2) << "\n";
+    std::cout << json_output_text(summary, "summary");
     return;
   }
   std::cout << "outcome " << summary["outcome"].get<std::string>() << " after " << e.cycles << " cycles ("
@@ -107,9 +109,9 @@ void add_reach_command(CLI::App& app) {
   cmd->add_option("--alpha", options->alpha_file, "gains file {\"gains\": {joint: {alpha_target, alpha_com}}}");
   cmd->add_option("--fail", options->failed, "failed agents (joint names, comma separated)")->delimiter(',');
   cmd->add_option("--posture", options->posture, "start posture (default: the profile's)");
-  cmd->add_option("--max-cycles", options->episode.max_cycles, "cycle limit")->capture_default_str()->check(CLI::PositiveNumber);
+  cmd->add_option("--max-cycles", options->episode.max_cycles, "cycle limit")->capture_default_str()->check(integer_from(1, kMaxCycles));
   cmd->add_option("--tolerance", options->episode.tolerance, "reached below this distance (m)")
-      ->capture_default_str()->check(CLI::PositiveNumber);
+      ->capture_default_str()->check(number_from(kMinTolerance, kMaxLength));
   cmd->add_option("--out", options->out_file, "write the recorded episode (JSON)");
   cmd->add_flag("--json", options->json, "print the summary as JSON");
   cmd->callback([options] { run(*options); });

@@ -2,6 +2,7 @@
 #include "cli_common.hpp"
 
 #include <jointly/runs/commands.hpp>
+#include <jointly/runs/output.hpp>
 
 #include <cmath>
 #include <iomanip>
@@ -18,19 +19,19 @@ struct RobotCommand {
   bool json = false;
 };
 
-Json limit_json(double v) { return std::isfinite(v) ? Json(v) : Json(nullptr); }
-
 Json describe(const Robot& robot, const std::string& posture_name, const Data& data) {
   const Model& model = robot.model;
   Json joints = Json::array();
   for (int i = 0; i < model.size(); ++i) {
     const JointModel& j = model.joints[i];
-    joints.push_back({{"name", j.name},
-                      {"type", j.type == JointType::revolute ? "revolute" : "prismatic"},
-                      {"lower", limit_json(j.lower)},
-                      {"upper", limit_json(j.upper)},
-                      {"max_speed", j.max_speed},
-                      {"q", data.q[i]}});
+    Json joint = {{"name", j.name},
+                  {"type", j.type == JointType::revolute ? "revolute" : "prismatic"},
+                  {"max_speed", j.max_speed},
+                  {"q", data.q[i]}};
+    // A continuous joint has no position limits: the keys are left out (JSON has no infinity).
+    if (std::isfinite(j.lower)) joint["lower"] = j.lower;
+    if (std::isfinite(j.upper)) joint["upper"] = j.upper;
+    joints.push_back(joint);
   }
   Json frames = Json::object();
   for (const LinkFrame& link : model.links) frames[link.name] = json_of(link_world_frame(model, data, link).translation);
@@ -54,10 +55,12 @@ void print_table(const Json& d) {
   std::cout << std::left << std::setw(20) << "joint" << std::right << std::setw(10) << "q" << std::setw(10) << "lower"
             << std::setw(10) << "upper" << std::setw(10) << "speed" << "\n";
   for (const Json& j : d["joints"]) {
-    auto num = [](const Json& v) { return v.is_null() ? std::string("inf") : std::to_string(v.get<double>()).substr(0, 7); };
+    auto num = [&j](const char* key, const char* none) {
+      return j.contains(key) ? std::to_string(j[key].get<double>()).substr(0, 7) : std::string(none);
+    };
     std::cout << std::left << std::setw(20) << j["name"].get<std::string>() << std::right << std::setw(10)
-              << num(j["q"]) << std::setw(10) << num(j["lower"]) << std::setw(10) << num(j["upper"]) << std::setw(10)
-              << num(j["max_speed"]) << "\n";
+              << num("q", "") << std::setw(10) << num("lower", "-inf") << std::setw(10) << num("upper", "inf")
+              << std::setw(10) << num("max_speed", "") << "\n";
   }
   std::cout << "\n" << std::left << std::setw(20) << "link frame" << "world position (m)\n";
   for (const auto& [name, p] : d["frames"].items())
@@ -75,7 +78,7 @@ void run(const RobotCommand& c) {
   forward_kinematics(robot.model, data);
   const Json d = describe(robot, posture_name, data);
   if (c.json)
-    std::cout << d.dump(2) << "\n";
+    std::cout << json_output_text(d, "robot");
   else
     print_table(d);
 }
@@ -88,7 +91,7 @@ void add_robot_command(CLI::App& app) {
   add_robot_options(*cmd, options->robot);
   cmd->add_option("--posture", options->posture, "named posture (default: the profile's start posture)");
   cmd->add_option("--q", options->q_file, "JSON file {\"joint name\": value} applied over the posture");
-  cmd->add_flag("--json", options->json, "print JSON instead of a table");
+  cmd->add_flag("--json", options->json, "print JSON instead of a table (a continuous joint has no lower/upper)");
   cmd->callback([options] { run(*options); });
 }
 

@@ -12,9 +12,7 @@ namespace {
 void read_fraction(const Json& object, std::string_view key, const std::string& where, double& field) {
   const auto it = object.find(key);
   if (it == object.end()) return;
-  const std::string at = key_path(where, key);
-  field = finite_number(*it, at);
-  if (field < 0 || field > 1) throw InputError(at + ": must be within [0, 1], got " + it->dump());
+  field = number_within(*it, key_path(where, key), 0, 1);
 }
 
 std::string relative_to(const std::string& dir, const std::string& path) {
@@ -28,13 +26,13 @@ void read_optimizer(const Json& o, const std::string& where, RunConfig& c) {
   if (c.optimizer == "ga") {
     require_object(o, where, {"name", "tournament", "elites", "crossover_rate", "mutation_rate", "mutation_sigma",
                               "stall_generations", "max_evaluations", "polish", "polish_evaluations"});
-    read_integer(o, "tournament", where, 1, c.ga.tournament);
-    read_integer(o, "elites", where, 0, c.ga.elites);
+    read_integer(o, "tournament", where, 1, kMaxTournament, c.ga.tournament);
+    read_integer(o, "elites", where, 0, kMaxPopulation, c.ga.elites);
     read_fraction(o, "crossover_rate", where, c.ga.crossover_rate);
     read_fraction(o, "mutation_rate", where, c.ga.mutation_rate);
     read_fraction(o, "mutation_sigma", where, c.ga.mutation_sigma);
-    read_integer(o, "stall_generations", where, 0, c.ga.stall_generations);
-    read_integer(o, "max_evaluations", where, 0, c.ga.max_evaluations);
+    read_integer(o, "stall_generations", where, 0, kMaxGenerations, c.ga.stall_generations);
+    read_integer(o, "max_evaluations", where, 0, kMaxEvaluations, c.ga.max_evaluations);
   } else if (c.optimizer == "nlopt") {
     require_object(o, where, {"name", "algorithm", "polish", "polish_evaluations"});
     c.nlopt.algorithm = text(required(o, "algorithm", where), key_path(where, "algorithm"));
@@ -48,7 +46,7 @@ void read_optimizer(const Json& o, const std::string& where, RunConfig& c) {
     if (c.polish != "bobyqa" && c.polish != "sbplx")
       throw InputError(key_path(where, "polish") + ": unknown local optimizer '" + c.polish + "' (bobyqa or sbplx)");
   }
-  read_integer(o, "polish_evaluations", where, 1, c.polish_evaluations);
+  read_integer(o, "polish_evaluations", where, 1, kMaxEvaluations, c.polish_evaluations);
 }
 
 }  // namespace
@@ -71,20 +69,23 @@ RunConfig parse_run_config(const Json& json, const std::string& where, const std
   }
   c.fitness = fitness_kind(text(required(json, "fitness", where), key_path(where, "fitness")), key_path(where, "fitness"));
   if (json.contains("optimizer")) read_optimizer(json["optimizer"], key_path(where, "optimizer"), c);
-  read_integer(json, "population", where, 2, c.ga.population);
-  read_integer(json, "generations", where, 0, c.ga.generations);
+  read_integer(json, "population", where, 2, kMaxPopulation, c.ga.population);
+  read_integer(json, "generations", where, 0, kMaxGenerations, c.ga.generations);
+  if (c.ga.elites > c.ga.population)
+    throw InputError(key_path(where, "optimizer.elites") + ": " + std::to_string(c.ga.elites) +
+                     " elites in a population of " + std::to_string(c.ga.population));
   // NLopt gets the GA's budget: the first population, then the children of every generation.
   c.nlopt.evaluations = static_cast<long>(c.ga.population) +
                         static_cast<long>(c.ga.generations) * std::max(0, c.ga.population - c.ga.elites);
   if (json.contains("gene_bounds")) {
-    const Vec2 b = interval(json["gene_bounds"], key_path(where, "gene_bounds"));
+    const Vec2 b = interval(json["gene_bounds"], key_path(where, "gene_bounds"), kMinLog10Gain, kMaxLog10Gain);
     c.gene_min = b[0];
     c.gene_max = b[1];
   }
-  read_integer(json, "seed", where, 0, c.seed);
-  read_integer(json, "threads", where, 1, c.threads);
+  read_integer(json, "seed", where, 0, kMaxSeed, c.seed);
+  read_integer(json, "threads", where, 1, kMaxThreads, c.threads);
   if (json.contains("output")) c.output = text(json["output"], key_path(where, "output"));
-  read_integer(json, "checkpoint_every", where, 0, c.checkpoint_every);
+  read_integer(json, "checkpoint_every", where, 0, kMaxGenerations, c.checkpoint_every);
   return c;
 }
 

@@ -74,7 +74,8 @@ struct Data {
   std::vector<Frame> world_from_body;  // 0 T_i, handed down the tree
 };
 
-// Checks the depth-first order and the unit axes, and fills subtree_end. Every builder of a Model
+// Checks the depth-first order, the unit axes, and that placements, limits, speeds and masses are
+// finite (and masses not negative), and fills subtree_end. Every builder of a Model
 // calls it last.
 void finalize_model(Model& model);
 

@@ -14,7 +14,8 @@ struct SupportPolygon {
   bool empty() const { return vertices.size() < 3; }
 };
 
-// Convex hull of floor points (Andrew's monotone chain), with its centroid.
+// Convex hull of floor points (Andrew's monotone chain), with its centroid. Points that bound no
+// area (fewer than three, or all on a line) give an empty polygon: no balance objective.
 SupportPolygon convex_support(std::vector<Vec2> points);
 
 struct SupportGeometry {

@@ -51,6 +51,19 @@ bool ga_finished(const GaState& state, const GaSettings& settings);
 void ga_generation(const GainProblem& problem, const GaSettings& settings, GaState& state, int threads);
 
 Json ga_state_json(const GaState& state);
+// The state as written by ga_state_json(): every key there, of its type, every number finite.
 GaState ga_state_from_json(const Json& json, const std::string& where);
+
+// Checkpoints: {"format": kCheckpointFormat, "config": the run's config, "state": the GA state}.
+inline constexpr const char* kCheckpointFormat = "jointly-ga-checkpoint-1";
+constexpr long long kMaxEpisodes = 1000000000;  // per evaluation, in a checkpoint
+Json ga_checkpoint_json(const GaState& state, const Json& config);
+// A checkpoint validated in full before a run resumes from it: the format tag; the same `config`;
+// a state this run could have reached under `settings` (generation at most settings.generations,
+// the evaluation count of that generation, settings.population individuals sorted by fitness,
+// each with problem.dimension() genes within the problem's bounds, one history record per
+// generation). Anything else is an InputError naming `where` and the key.
+GaState read_ga_checkpoint(const Json& checkpoint, const std::string& where, const Json& config,
+                           const GaSettings& settings, const GainProblem& problem);
 
 }  // namespace jointly

@@ -3,6 +3,9 @@
 // JSON: {"name": text, "start_posture": name (default: the robot's), "targets": [[x, y, z], ...],
 //        "failure_sets": [["JOINT", ...], ...], "max_cycles": N, "tolerance": m}
 // Every target is run once with every agent working, and once more per failure set.
+// Ranges: 1 to 10000 targets, each coordinate within +-1000 m (kMaxLength); at most 1000 failure
+// sets; max_cycles 1 to 1000000; tolerance 1e-9 to 1000 m.
+// The same ranges hold for reach's --target, --max-cycles and --tolerance.
 #pragma once
 
 #include <jointly/core/episode.hpp>
@@ -13,6 +16,11 @@
 #include <vector>
 
 namespace jointly {
+
+constexpr std::size_t kMaxTargets = 10000;
+constexpr std::size_t kMaxFailureSets = 1000;
+constexpr long long kMaxCycles = 1000000;
+constexpr double kMinTolerance = 1e-9;  // m
 
 struct Scenario {
   std::string name;

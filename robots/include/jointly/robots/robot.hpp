@@ -15,8 +15,13 @@
 //   "postures": {name: {joint: value, ...}}; joints not named are at 0 (clamped into their limits)
 //   "default_gains": {"alpha_target": a, "alpha_com": b, "joints": {joint: {"alpha_target": a,
 //            "alpha_com": b}}}
-// Without a profile the URDF root link is the world frame, the hand is the end of the longest
-// chain, and there is no balance objective.
+// Without a profile, or without soles, the URDF root link is the world frame, the hand (unless
+// named) is the end of the longest chain, and there is no balance objective: a fixed-base arm.
+//
+// Ranges (beyond them, an InputError naming the file and the key): points, sole origins and
+// rectangles within +-1000 m (kMaxLength); at most 16 soles; posture values within the joint's
+// limits; gains (here and in gains files) from 0 to 1000 (kMaxGain). The URDF's own limits are in
+// urdf.hpp, those of every JSON file in json_input.hpp.
 #pragma once
 
 #include <jointly/core/controller.hpp>
@@ -46,15 +51,23 @@ struct Robot {
   Gains default_gains;
 };
 
-// Profiles (profile.cpp). "hrp2" is the built-in HRP-2; anything else is a URDF file. The profile, when given, is a file.
+constexpr std::size_t kMaxSoles = 16;
+constexpr double kMaxGain = 1000;
+
+// Profiles (profile.cpp). "hrp2" is the built-in HRP-2; anything else is a URDF file; empty: the
+// profile's "urdf" (relative to the profile), else the built-in HRP-2. The profile, when given, is
+// a file; without one, "hrp2" comes with its built-in profile.
 Robot load_robot(const std::string& robot, const std::optional<std::string>& profile_path = std::nullopt);
 
 const Eigen::VectorXd& posture(const Robot& robot, const std::string& name, const std::string& where = "posture");
 
-// Joint values {"joint name": value} over q; `where` names their source in messages.
+// Joint values {"joint name": value} over q, each within its joint's limits; `where` names their
+// source in messages.
 Eigen::VectorXd with_joint_values(const Robot& robot, Eigen::VectorXd q, const Json& values, const std::string& where);
 
-// Gains files (gains_file.cpp). {joint: {"alpha_target": a, "alpha_com": b}} over `gains`.
+// Gains files (gains_file.cpp). A gain from 0 to kMaxGain.
+double gain(const Json& value, const std::string& where);
+// {joint: {"alpha_target": a, "alpha_com": b}} over `gains`.
 Gains with_joint_gains(const Robot& robot, Gains gains, const Json& joints, const std::string& where);
 // Gains from {"gains": {"joint": {"alpha_target": a, "alpha_com": b}}}, over the robot's defaults.
 Gains read_gains(const Robot& robot, const std::string& path);

@@ -3,14 +3,25 @@
 
 #include <jointly/core/model.hpp>
 
+#include <cstddef>
 #include <string>
 #include <urdf_model/model.h>
 #include <urdf_world/types.h>
 
 namespace jointly {
 
-// Parses URDF text; `source` names it in error messages. A syntax error, a mimic, floating or
-// planar joint, or a joint without limits is an InputError naming the file and the joint.
+// Limits every URDF obeys (beyond them, an InputError naming the file and the element):
+constexpr std::size_t kMaxUrdfBytes = std::size_t{16} << 20;  // 16 MiB
+constexpr int kMaxXmlDepth = 100;                            // nested XML elements
+constexpr std::size_t kMaxJoints = 1000;
+constexpr double kMaxMass = 1e6;         // kg per link; inertias up to kMaxMass x (1000 m)^2
+constexpr double kMaxJointRange = 1000;  // |position limits| (rad or m) and velocity limits
+
+// Parses URDF text; `source` names it in error messages. Refused, naming the file and the link or
+// joint: a syntax error; a mimic, floating or planar joint; a joint without limits, with lower
+// above upper, a limit beyond kMaxJointRange, or an axis of zero length; a mass, inertia or origin
+// that is not finite or out of range (negative masses and principal inertias included); names
+// that are not text; links that do not form one tree; a total mass of zero.
 urdf::ModelInterfaceSharedPtr parse_urdf(const std::string& xml, const std::string& source);
 urdf::ModelInterfaceSharedPtr read_urdf_file(const std::string& path);
 

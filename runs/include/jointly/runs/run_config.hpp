@@ -1,7 +1,9 @@
-// Run configs (JSON, validated: an unknown key or a wrong type is an InputError naming the key).
+// Run configs (JSON, validated: an unknown key, a wrong type or a value out of its range is an
+// InputError naming the key; see robots/json_input.hpp for the limits every JSON file obeys).
 //
 // {
-//   "robot": "hrp2" | "path/to/robot.urdf",      relative paths are relative to the config file
+//   "robot": "hrp2" | "path/to/robot.urdf",      relative paths are relative to the config file;
+//                                                default: the profile's "urdf", else hrp2
 //   "profile": "path/to/profile.json",          optional
 //   "scenario": "path/to/scenario.json" | {...}, see fitness/scenario.hpp
 //   "fitness": "time" | "distance" | "energy",
@@ -17,6 +19,13 @@
 //   "output": "out/energy",                       relative to the working directory
 //   "checkpoint_every": 5                         generations (GA only); 0: never
 // }
+//
+// Ranges (integers are read at full width, never narrowed):
+//   population 2 to 10000; elites 0 to population; tournament 1 to 1000;
+//   generations, stall_generations, checkpoint_every 0 to 100000;
+//   max_evaluations 0 to 10^12, polish_evaluations 1 to 10^12;
+//   crossover_rate, mutation_rate, mutation_sigma 0 to 1; gene_bounds within [-12, 3] (gains up
+//   to kMaxGain); seed 0 to 2^63 - 1; threads 1 to 256.
 #pragma once
 
 #include <jointly/evolve/ga.hpp>
@@ -25,12 +34,21 @@
 #include <jointly/robots/json_input.hpp>
 
 #include <cstdint>
+#include <limits>
 #include <string>
 
 namespace jointly {
 
+constexpr long long kMaxPopulation = 10000;
+constexpr long long kMaxTournament = 1000;
+constexpr long long kMaxGenerations = 100000;
+constexpr long long kMaxEvaluations = 1000000000000;
+constexpr double kMinLog10Gain = -12, kMaxLog10Gain = 3;  // 10^3 = kMaxGain
+constexpr long long kMaxSeed = std::numeric_limits<long long>::max();
+constexpr long long kMaxThreads = 256;
+
 struct RunConfig {
-  std::string robot = "hrp2";
+  std::string robot;  // empty: the profile's "urdf", else hrp2
   std::string profile;
   Scenario scenario;
   FitnessKind fitness = FitnessKind::energy;
