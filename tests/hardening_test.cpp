@@ -155,7 +155,7 @@ TEST_F(Hardening, Class6AbsurdPhysicsIsRefused) {
   const std::string arm = arm_urdf();
   const std::vector<std::pair<std::string, std::vector<std::string>>> cases = {
       {with(arm, R"(<mass value="1"/>)", R"(<mass value="-1"/>)"), {"upper", "mass"}},
-      {with(arm, R"(<mass value="1"/>)", R"(<mass value="nan"/>)"), {"upper", "mass"}},
+      {with(arm, R"(<mass value="1"/>)", R"(<mass value="nan"/>)"), {"line 3", "mass", "nan"}},
       {with(arm, R"(ixx="0.1")", R"(ixx="-5")"), {"upper", "inertia"}},
       {with(arm, R"(lower="-3" upper="3")", R"(lower="3" upper="-3")"), {"shoulder", "lower limit above upper"}},
       {with(arm, R"(lower="-3" upper="3")", R"(lower="-3" upper="1e300")"), {"shoulder", "upper limit", "1e+300"}},

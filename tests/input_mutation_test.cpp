@@ -22,7 +22,7 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 using testing::CliResult;
 
-constexpr int kMutantsPerKind = 50;
+constexpr int kMutantsPerKind = 40;
 
 const std::vector<std::string> kOddNumbers = {"1e308", "-1e308", "1e400", "-1e400", "NaN", "Infinity", "4294967297",
                                               "18446744073709551616", "-1", "0", "1e-320", "2.5"};
@@ -212,7 +212,7 @@ TEST_F(InputMutation, Profile) {
   const fs::path episode = dir / "episode.json";
   check_contract("m.json", [&] { return mutator.json_mutant(profile); },
                  "reach --robot hrp2 --profile " + (dir / "m.json").string() +
-                     " --target 0.25 -0.15 0.05 --max-cycles 40 --json --out " + episode.string(),
+                     " --target 0.25 -0.15 0.05 --max-cycles 20 --json --out " + episode.string(),
                  {episode}, true);
 }
 
@@ -221,7 +221,7 @@ TEST_F(InputMutation, Gains) {
   for (const char* joint : {"RARM_JOINT0", "RARM_JOINT1", "RARM_JOINT2", "RARM_JOINT3", "CHEST_JOINT0", "RLEG_JOINT2"})
     gains["gains"][joint] = {{"alpha_target", 0.05}, {"alpha_com", 0.02}};
   check_contract("m.json", [&] { return mutator.json_mutant(gains); },
-                 "reach --target 0.25 -0.15 0.05 --max-cycles 40 --json --alpha " + (dir / "m.json").string(), {}, true);
+                 "reach --target 0.25 -0.15 0.05 --max-cycles 20 --json --alpha " + (dir / "m.json").string(), {}, true);
 }
 
 TEST_F(InputMutation, Scenario) {

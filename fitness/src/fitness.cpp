@@ -39,7 +39,7 @@ double episode_score(const EpisodeResult& r, FitnessKind kind) {
 Evaluator::Evaluator(const Robot& robot, Scenario scenario, FitnessKind kind)
     : robot_(robot), scenario_(std::move(scenario)), kind_(kind), episodes_(scenario_episodes(robot, scenario_)),
       q0_(posture(robot, scenario_.start_posture.empty() ? robot.start_posture : scenario_.start_posture,
-                  "scenario start_posture")) {}
+                  key_path(scenario_.source, "start_posture"))) {}
 
 EpisodeResult Evaluator::run(const Gains& gains, const EpisodeSpec& episode) const {
   const Controller controller = stance_controller(robot_, q0_, gains, episode.failed);

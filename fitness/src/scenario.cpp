@@ -7,6 +7,7 @@ namespace jointly {
 Scenario read_scenario(const Json& json, const std::string& where) {
   require_object(json, where, {"name", "start_posture", "targets", "failure_sets", "max_cycles", "tolerance"});
   Scenario s;
+  s.source = where;
   if (json.contains("name")) s.name = text(json["name"], key_path(where, "name"));
   if (json.contains("start_posture")) s.start_posture = text(json["start_posture"], key_path(where, "start_posture"));
   const std::string targets_where = key_path(where, "targets");
@@ -48,7 +49,7 @@ Json scenario_json(const Scenario& s) {
 std::vector<EpisodeSpec> scenario_episodes(const Robot& robot, const Scenario& scenario) {
   std::vector<std::vector<int>> sets{{}};
   for (std::size_t k = 0; k < scenario.failure_sets.size(); ++k)
-    sets.push_back(joint_indices(robot, scenario.failure_sets[k], "scenario failure_sets[" + std::to_string(k) + "]"));
+    sets.push_back(joint_indices(robot, scenario.failure_sets[k], key_path(scenario.source, "failure_sets[" + std::to_string(k) + "]")));
   std::vector<EpisodeSpec> episodes;
   for (const auto& failed : sets)
     for (const Vec3& t : scenario.targets) episodes.push_back({t, failed});

@@ -61,7 +61,7 @@ BodyPoint deepest_link(const Robot& robot, std::string& name) {
   name = robot.model.root_link;
   for (const LinkFrame& l : robot.model.links) {
     const std::size_t depth = l.body < 0 ? 0 : robot.model.path_from_root(l.body).size();
-    if (depth > best) {
+    if (depth >= best) {  // on the deepest body, the last link: the end of the chain
       best = depth;
       hand = {l.body, l.offset.translation};
       name = l.name;

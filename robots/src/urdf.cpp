@@ -7,11 +7,14 @@
 #include <urdf_parser/urdf_parser.h>
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cctype>
+#include <cstdlib>
 #include <cmath>
 #include <limits>
 #include <mutex>
 #include <set>
+#include <sstream>
 
 namespace jointly {
 namespace {
@@ -36,41 +39,95 @@ std::string joint_where(const std::string& source, const std::string& joint) {
   return source + ": joint '" + joint + "'";
 }
 
+// The numbers of the elements we read, as (element, attribute, how many numbers).
+struct NumericAttribute {
+  std::string_view element, attribute;
+  int count;
+};
+constexpr NumericAttribute kNumericAttributes[] = {
+    {"mass", "value", 1},  {"origin", "xyz", 3},   {"origin", "rpy", 3},   {"axis", "xyz", 3},
+    {"inertia", "ixx", 1}, {"inertia", "ixy", 1},  {"inertia", "ixz", 1},  {"inertia", "iyy", 1},
+    {"inertia", "iyz", 1}, {"inertia", "izz", 1},  {"limit", "lower", 1},  {"limit", "upper", 1},
+    {"limit", "velocity", 1}, {"limit", "effort", 1}};
+
+// urdfdom reads a number it cannot parse as 0, or drops its element: refuse it instead.
+void check_numbers(std::string_view element, std::string_view attribute, const std::string& value, const std::string& where) {
+  for (const NumericAttribute& a : kNumericAttributes) {
+    if (a.element != element || a.attribute != attribute) continue;
+    std::istringstream in(value);
+    int count = 0;
+    for (std::string token; in >> token; ++count) {
+      char* end = nullptr;
+      const double v = std::strtod(token.c_str(), &end);
+      if (end != token.c_str() + token.size() || !std::isfinite(v))
+        throw InputError(where + ": <" + std::string(element) + "> " + std::string(attribute) + ": '" + token +
+                         "' is not a finite number");
+    }
+    if (count != a.count)
+      throw InputError(where + ": <" + std::string(element) + "> " + std::string(attribute) + ": expected " +
+                       std::to_string(a.count) + (a.count == 1 ? " number" : " numbers") + ", got '" + value + "'");
+  }
+}
+
 // What every URDF must satisfy before urdfdom sees it: a bounded shape, so that its recursive XML
-// parser neither overflows nor crawls. A lexical scan: comments, CDATA, declarations and quoted
-// attribute values are skipped, the rest counts start and end tags.
-void check_xml_shape(const std::string& xml, const std::string& source) {
+// parser neither overflows nor crawls, and numbers that are numbers. A lexical scan: comments,
+// CDATA and declarations are skipped, start and end tags are counted, and the attributes of the
+// elements we read are checked.
+void check_xml(const std::string& xml, const std::string& source) {
   int depth = 0;
   std::size_t joints = 0;
+  std::size_t counted_to = 0;  // newlines before here are counted in `line`
+  long line = 1;
   auto skip_past = [&xml](std::size_t from, std::string_view end) {
     const std::size_t at = xml.find(end, from);
     return at == std::string::npos ? xml.size() : at + end.size();
   };
+  auto is_space = [](char c) { return std::isspace(static_cast<unsigned char>(c)) != 0; };
   for (std::size_t i = xml.find('<'); i < xml.size(); i = xml.find('<', i)) {
     if (xml.compare(i, 4, "<!--") == 0) {
       i = skip_past(i, "-->");
-    } else if (xml.compare(i, 9, "<![CDATA[") == 0) {
-      i = skip_past(i, "]]>");
-    } else if (xml.compare(i, 2, "<?") == 0 || xml.compare(i, 2, "<!") == 0) {
-      i = skip_past(i, ">");
-    } else {
-      std::size_t end = i + 1;
-      for (char quote = 0; end < xml.size() && (quote || xml[end] != '>'); ++end)
-        if (quote ? xml[end] == quote : xml[end] == '"' || xml[end] == '\'')
-          quote = quote ? 0 : xml[end];
-      if (end >= xml.size()) return;  // unterminated: the parser says so
-      if (xml[i + 1] == '/') {
-        --depth;
-      } else {
-        const bool is_joint = xml.compare(i + 1, 5, "joint") == 0 && !std::isalnum(static_cast<unsigned char>(xml[i + 6])) &&
-                              xml[i + 6] != '_';
-        if (depth == 1 && is_joint && ++joints > kMaxJoints)
-          throw InputError(source + ": more than " + std::to_string(kMaxJoints) + " joints");
-        if (xml[end - 1] != '/' && ++depth > kMaxXmlDepth)
-          throw InputError(source + ": XML nested deeper than " + std::to_string(kMaxXmlDepth) + " elements");
-      }
-      i = end + 1;
+      continue;
     }
+    if (xml.compare(i, 9, "<![CDATA[") == 0) {
+      i = skip_past(i, "]]>");
+      continue;
+    }
+    if (xml.compare(i, 2, "<?") == 0 || xml.compare(i, 2, "<!") == 0) {
+      i = skip_past(i, ">");
+      continue;
+    }
+    std::size_t end = i + 1;
+    for (char quote = 0; end < xml.size() && (quote || xml[end] != '>'); ++end)
+      if (quote ? xml[end] == quote : xml[end] == '"' || xml[end] == '\'') quote = quote ? 0 : xml[end];
+    if (end >= xml.size()) return;  // unterminated: the parser says so
+    line += std::count(xml.begin() + static_cast<std::ptrdiff_t>(counted_to), xml.begin() + static_cast<std::ptrdiff_t>(i), '\n');
+    counted_to = i;
+    if (xml[i + 1] == '/') {
+      --depth;
+      i = end + 1;
+      continue;
+    }
+    std::size_t k = i + 1;
+    while (k < end && !is_space(xml[k]) && xml[k] != '/') ++k;
+    const std::string element = xml.substr(i + 1, k - i - 1);
+    if (depth == 1 && element == "joint" && ++joints > kMaxJoints)
+      throw InputError(source + ": more than " + std::to_string(kMaxJoints) + " joints");
+    if (xml[end - 1] != '/' && ++depth > kMaxXmlDepth)
+      throw InputError(source + ": XML nested deeper than " + std::to_string(kMaxXmlDepth) + " elements");
+    // Attributes: name = "value" or name = 'value'.
+    while (k < end) {
+      while (k < end && (is_space(xml[k]) || xml[k] == '/')) ++k;
+      const std::size_t name_start = k;
+      while (k < end && xml[k] != '=' && !is_space(xml[k])) ++k;
+      const std::string attribute = xml.substr(name_start, k - name_start);
+      while (k < end && xml[k] != '"' && xml[k] != '\'') ++k;
+      if (k >= end) break;
+      const std::size_t value_end = xml.find(xml[k], k + 1);
+      if (value_end == std::string::npos || value_end > end) break;
+      check_numbers(element, attribute, xml.substr(k + 1, value_end - k - 1), source + " line " + std::to_string(line));
+      k = value_end + 1;
+    }
+    i = end + 1;
   }
 }
 
@@ -104,7 +161,8 @@ void check_link(const urdf::Link& link, const std::string& source) {
   const urdf::Inertial& in = *link.inertial;
   check_within(in.mass, 0, kMaxMass, where + " mass");
   check_pose(in.origin, where + " inertial");
-  for (double v : {in.ixx, in.iyy, in.izz}) check_within(v, 0, kMaxMass * kMaxLength * kMaxLength, where + " inertia");
+  // Exported URDFs carry principal inertias of -1e-20 (rounding); only a real negative is refused.
+  for (double v : {in.ixx, in.iyy, in.izz}) check_within(v, -1e-9, kMaxMass * kMaxLength * kMaxLength, where + " inertia");
   for (double v : {in.ixy, in.ixz, in.iyz})
     check_within(v, -kMaxMass * kMaxLength * kMaxLength, kMaxMass * kMaxLength * kMaxLength, where + " inertia");
 }
@@ -265,7 +323,7 @@ Frame frame_of(const urdf::Pose& pose) {
 }
 
 urdf::ModelInterfaceSharedPtr parse_urdf(const std::string& xml, const std::string& source) {
-  check_xml_shape(xml, source);
+  check_xml(xml, source);
   static std::mutex parser_mutex;  // console_bridge's handler is global
   std::lock_guard lock(parser_mutex);
   LastErrorHandler handler;

@@ -24,6 +24,7 @@ constexpr double kMinTolerance = 1e-9;  // m
 
 struct Scenario {
   std::string name;
+  std::string source = "scenario";  // where it was read from, for messages
   std::string start_posture;  // empty: the robot's
   std::vector<Vec3> targets;
   std::vector<std::vector<std::string>> failure_sets;

@@ -18,10 +18,11 @@ constexpr double kMaxMass = 1e6;         // kg per link; inertias up to kMaxMass
 constexpr double kMaxJointRange = 1000;  // |position limits| (rad or m) and velocity limits
 
 // Parses URDF text; `source` names it in error messages. Refused, naming the file and the link or
-// joint: a syntax error; a mimic, floating or planar joint; a joint without limits, with lower
-// above upper, a limit beyond kMaxJointRange, or an axis of zero length; a mass, inertia or origin
-// that is not finite or out of range (negative masses and principal inertias included); names
-// that are not text; links that do not form one tree; a total mass of zero.
+// joint (or the line): a syntax error; a mass, origin, axis, inertia or limit attribute that is
+// not a finite number; a mimic, floating or planar joint; a joint without limits, with lower above
+// upper, a limit beyond kMaxJointRange, or an axis of zero length; a mass, inertia or origin out of
+// range (negative masses, and principal inertias below -1e-9, included); names that are not text;
+// links that do not form one tree; a total mass of zero.
 urdf::ModelInterfaceSharedPtr parse_urdf(const std::string& xml, const std::string& source);
 urdf::ModelInterfaceSharedPtr read_urdf_file(const std::string& path);
 
