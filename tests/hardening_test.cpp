@@ -85,6 +85,19 @@ TEST_F(Hardening, Class1AFixedBaseArmReachesWithoutBalance) {
   EXPECT_NE(c.out.find("2/2"), std::string::npos) << c.out;
 }
 
+// Found by the mutation test: a robot without moving joints runs, but has no gains to evolve
+// (NLopt threw on a problem of dimension 0).
+TEST_F(Hardening, ARobotWithoutMovingJointsHasNothingToEvolve) {
+  const std::string urdf = file("one.urdf", R"(<robot name="one"><link name="a"><inertial><mass value="1"/>
+    <inertia ixx="1" iyy="1" izz="1" ixy="0" ixz="0" iyz="0"/></inertial></link></robot>)");
+  EXPECT_EQ(json_of_run("reach --json --robot " + urdf + " --target 0 0 1")["final_distance"].get<double>(), 1.0);
+  for (const char* optimizer : {R"({"name": "ga"})", R"({"name": "nlopt", "algorithm": "esch"})"})
+    expect_rejected("evolve --out " + (dir / "o").string() + " --config " +
+                        file("c.json", R"({"robot": "one.urdf", "scenario": {"targets": [[0, 0, 1]]}, "fitness": "energy",
+                          "optimizer": )" + std::string(optimizer) + "}"),
+                    {"one", "no moving joints"});
+}
+
 // Class 2: a directory, a symlink loop, a dangling symlink or an unreadable file, for every input.
 TEST_F(Hardening, Class2NotAFileIsNamed) {
   fs::create_directory(dir / "folder");
@@ -163,7 +176,7 @@ TEST_F(Hardening, Class6AbsurdPhysicsIsRefused) {
       {with(arm, R"(velocity="2")", R"(velocity="-2")"), {"shoulder", "velocity"}},
       {with(with(with(arm, R"(<mass value="2"/>)", R"(<mass value="0"/>)"), R"(<mass value="1"/>)", R"(<mass value="0"/>)"),
             R"(<mass value="1"/>)", R"(<mass value="0"/>)"),
-       {"total mass is zero"}},
+       {"total mass is 0 kg"}},
   };
   for (const auto& [urdf, mentions] : cases) {
     std::vector<std::string> words = mentions;

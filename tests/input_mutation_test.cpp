@@ -12,6 +12,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <cstdlib>
 #include <functional>
 #include <random>
 
@@ -22,7 +23,16 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 using testing::CliResult;
 
-constexpr int kMutantsPerKind = 40;
+// 40 mutants per kind in the suite (a few seconds); JOINTLY_MUTANTS and JOINTLY_MUTATION_SEED
+// run a longer or another campaign: JOINTLY_MUTANTS=2000 build/tests/jointly_tests --gtest_filter='InputMutation.*'
+int mutants_per_kind() {
+  const char* n = std::getenv("JOINTLY_MUTANTS");
+  return n ? std::atoi(n) : 40;
+}
+std::uint64_t mutation_seed() {
+  const char* s = std::getenv("JOINTLY_MUTATION_SEED");
+  return s ? std::strtoull(s, nullptr, 10) : 20261214;
+}
 
 const std::vector<std::string> kOddNumbers = {"1e308", "-1e308", "1e400", "-1e400", "NaN", "Infinity", "4294967297",
                                               "18446744073709551616", "-1", "0", "1e-320", "2.5"};
@@ -148,7 +158,7 @@ class InputMutation : public testing::CliFixture {
                         const std::vector<fs::path>& outputs, bool json_stdout,
                         const std::function<void()>& reset = [] {}) {
     Counts counts;
-    for (int k = 0; k < kMutantsPerKind; ++k) {
+    for (int k = 0, n = mutants_per_kind(); k < n; ++k) {
       const std::string text = mutant();
       std::ofstream(dir / name, std::ios::binary | std::ios::trunc) << text;
       for (const fs::path& p : outputs) fs::remove_all(p);
@@ -184,7 +194,7 @@ class InputMutation : public testing::CliFixture {
     std::cout << "[ mutants ] " << name << ": " << counts.accepted << " accepted, " << counts.rejected << " rejected\n";
   }
 
-  Mutator mutator{20261214};
+  Mutator mutator{mutation_seed()};
 };
 
 // A two-link arm, one element per line, so that line mutations delete or double whole elements.

@@ -1,5 +1,7 @@
 #include <jointly/evolve/problem.hpp>
 
+#include <jointly/core/error.hpp>
+
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 #include <tbb/partitioner.h>
@@ -11,7 +13,10 @@
 namespace jointly {
 
 GainProblem::GainProblem(const Evaluator& evaluator, double log10_min, double log10_max)
-    : evaluator_(evaluator), joints_(evaluator.robot().model.size()), lower_(log10_min), upper_(log10_max) {}
+    : evaluator_(evaluator), joints_(evaluator.robot().model.size()), lower_(log10_min), upper_(log10_max) {
+  // No genes: the optimisers have nothing to search (NLopt refuses a problem of dimension 0).
+  if (joints_ == 0) throw InputError(evaluator.robot().model.name + ": the robot has no moving joints, so no gains to evolve");
+}
 
 Gains GainProblem::gains(const Genes& genes) const {
   Gains g{Eigen::VectorXd(joints_), Eigen::VectorXd(joints_)};

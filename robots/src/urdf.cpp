@@ -216,7 +216,9 @@ void check_urdf(const urdf::ModelInterface& urdf, const std::string& source) {
   }
   for (const auto& [name, joint] : urdf.joints_) check_joint(*joint, source);
   check_one_tree(urdf, source);
-  if (!(mass > 0)) throw InputError(source + ": the total mass is zero: no centre of mass");
+  if (!(mass >= kMinTotalMass))
+    throw InputError(source + ": the total mass is " + number_text(mass) + " kg, below " + number_text(kMinTotalMass) +
+                     " kg: no centre of mass");
 }
 
 // The URDF link graph walked from the new root, depth first, building bodies as it goes. The walk

@@ -23,6 +23,9 @@ int main(int argc, char** argv) {
   } catch (const jointly::InputError& e) {
     std::cerr << "jointly: " << e.what() << "\n";
     return 2;
+  } catch (const std::exception& e) {  // a bug, not bad input: still one line, never an abort
+    std::cerr << "jointly: internal error: " << e.what() << "\n";
+    return 1;
   }
   return 0;
 }

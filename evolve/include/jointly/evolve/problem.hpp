@@ -12,6 +12,7 @@ using Genes = std::vector<double>;
 
 // The gains of every agent as genes: log10(alpha_target) for each joint, then log10(alpha_com),
 // each within [log10_min, log10_max]. Log-scale genes, since useful gains span decades.
+// A robot without moving joints has no genes: an InputError.
 class GainProblem {
  public:
   GainProblem(const Evaluator& evaluator, double log10_min = -4.0, double log10_max = 0.0);

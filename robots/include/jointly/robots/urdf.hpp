@@ -15,6 +15,7 @@ constexpr std::size_t kMaxUrdfBytes = std::size_t{16} << 20;  // 16 MiB
 constexpr int kMaxXmlDepth = 100;                            // nested XML elements
 constexpr std::size_t kMaxJoints = 1000;
 constexpr double kMaxMass = 1e6;         // kg per link; inertias up to kMaxMass x (1000 m)^2
+constexpr double kMinTotalMass = 1e-6;   // kg: below it the centre of mass is not defined
 constexpr double kMaxJointRange = 1000;  // |position limits| (rad or m) and velocity limits
 
 // Parses URDF text; `source` names it in error messages. Refused, naming the file and the link or
@@ -22,7 +23,7 @@ constexpr double kMaxJointRange = 1000;  // |position limits| (rad or m) and vel
 // not a finite number; a mimic, floating or planar joint; a joint without limits, with lower above
 // upper, a limit beyond kMaxJointRange, or an axis of zero length; a mass, inertia or origin out of
 // range (negative masses, and principal inertias below -1e-9, included); names that are not text;
-// links that do not form one tree; a total mass of zero.
+// links that do not form one tree; a total mass below kMinTotalMass.
 urdf::ModelInterfaceSharedPtr parse_urdf(const std::string& xml, const std::string& source);
 urdf::ModelInterfaceSharedPtr read_urdf_file(const std::string& path);
 
