@@ -3,13 +3,17 @@
 #include "cli_common.hpp"
 
 #include <jointly/fitness/reachability.hpp>
+#include <jointly/fitness/scenario.hpp>
 #include <jointly/runs/commands.hpp>
+#include <jointly/runs/run_config.hpp>
 
 #include <iostream>
 #include <memory>
 
 namespace jointly {
 namespace {
+
+constexpr long long kMaxRandomStarts = 10000;
 
 struct CertifyCommand {
   RobotOptions robot;
@@ -73,12 +77,13 @@ void add_certify_command(CLI::App& app) {
   cmd->add_option("--fail", options->failed, "locked joints (names, comma separated)")->delimiter(',');
   cmd->add_option("--posture", options->posture, "start posture (default: the profile's)");
   cmd->add_option("--tolerance", options->oracle.tolerance, "reachable within this distance (m)")
-      ->capture_default_str()->check(CLI::PositiveNumber);
+      ->capture_default_str()->check(number_from(kMinTolerance, kMaxLength));
   cmd->add_option("--margin", options->oracle.support_margin, "COM projection at least this far inside the polygon (m)")
-      ->capture_default_str()->check(CLI::NonNegativeNumber);
+      ->capture_default_str()->check(number_from(0, kMaxLength));
   cmd->add_option("--random-starts", options->oracle.random_starts, "starts uniform within the limits")
-      ->capture_default_str()->check(CLI::NonNegativeNumber);
-  cmd->add_option("--seed", options->oracle.seed, "seed of the perturbed and random starts")->capture_default_str();
+      ->capture_default_str()->check(integer_from(0, kMaxRandomStarts));
+  cmd->add_option("--seed", options->oracle.seed, "seed of the perturbed and random starts")
+      ->capture_default_str()->check(integer_from(0, kMaxSeed));
   cmd->add_flag("--json", options->json, "print the answer as JSON");
   cmd->callback([options] { run(*options); });
 }

@@ -20,8 +20,11 @@
 #include <jointly/core/episode.hpp>
 #include <jointly/core/error.hpp>
 #include <jointly/fitness/reachability.hpp>
+#include <jointly/fitness/scenario.hpp>
+#include <jointly/robots/urdf.hpp>
 #include <jointly/runs/commands.hpp>
 #include <jointly/runs/output.hpp>
+#include <jointly/runs/run_config.hpp>
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
@@ -39,6 +42,8 @@
 
 namespace jointly {
 namespace {
+
+constexpr long long kMaxTrials = 1000000;  // per k
 
 struct ToleranceCommand {
   RobotOptions robot;
@@ -268,8 +273,12 @@ void run(const ToleranceCommand& c) {
     if (k > static_cast<int>(s.pool.size()))
       throw InputError("--k: " + std::to_string(k) + " failures asked, the pool has " + std::to_string(s.pool.size()) +
                        " joints");
-  if (!c.out.empty() && std::filesystem::exists(c.out) && !std::filesystem::is_directory(c.out))
-    throw InputError("--out: " + c.out + " exists and is not a directory");
+  if (!c.out.empty()) {  // before the work, not after it
+    std::error_code ec;
+    std::filesystem::create_directories(c.out, ec);
+    if (ec) throw InputError("--out: " + c.out + ": cannot create the directory (" + ec.message() + ")");
+    check_writable_directory(c.out);
+  }
 
   std::mt19937_64 rng(c.seed);
   const std::vector<Vec3> bank = certified_targets(s, c.targets, c.threads, rng);
@@ -277,10 +286,9 @@ void run(const ToleranceCommand& c) {
   run_parallel(trials.size(), c.threads, "trials", [&](std::size_t i) { run_trial(s, trials[i]); });
   const std::vector<CurvePoint> curve = curve_of(c.ks, trials);
   if (!c.out.empty()) {
-    std::filesystem::create_directories(c.out);
     const std::filesystem::path dir(c.out);
-    write_file_atomically((dir / "trials.csv").string(), trials_csv(s.robot.model, trials));
-    write_file_atomically((dir / "curve.csv").string(), curve_csv(curve));
+    write_files_atomically({{(dir / "trials.csv").string(), trials_csv(s.robot.model, trials)},
+                            {(dir / "curve.csv").string(), curve_csv(curve)}});
   }
   print_curve(curve);
 }
@@ -295,17 +303,17 @@ void add_tolerance_command(CLI::App& app) {
       "controller's success among the targets the oracle (jointly certify) reaches with the same failures");
   add_robot_options(*cmd, options->robot);
   cmd->add_option("--targets", options->targets, "certified targets (trial t aims at target t mod N)")
-      ->capture_default_str()->check(CLI::PositiveNumber);
+      ->capture_default_str()->check(integer_from(1, kMaxTargets));
   cmd->add_option("--k", options->ks, "numbers of failed agents (comma separated)")
-      ->delimiter(',')->capture_default_str()->check(CLI::NonNegativeNumber);
-  cmd->add_option("--trials", options->trials, "trials per k")->capture_default_str()->check(CLI::PositiveNumber);
-  cmd->add_option("--seed", options->seed, "seed of every random draw")->capture_default_str();
+      ->delimiter(',')->capture_default_str()->check(integer_from(0, kMaxJoints));
+  cmd->add_option("--trials", options->trials, "trials per k")->capture_default_str()->check(integer_from(1, kMaxTrials));
+  cmd->add_option("--seed", options->seed, "seed of every random draw")->capture_default_str()->check(integer_from(0, kMaxSeed));
   cmd->add_option("--alpha", options->alpha_file, "gains file (default: the profile's gains)");
   cmd->add_option("--pool", options->pool, "joints that may fail (default: every joint outside the held legs)")
       ->delimiter(',');
   cmd->add_option("--posture", options->posture, "start posture (default: the profile's)");
   cmd->add_option("--out", options->out, "write DIR/trials.csv and DIR/curve.csv");
-  cmd->add_option("--threads", options->threads, "threads")->capture_default_str()->check(CLI::PositiveNumber);
+  cmd->add_option("--threads", options->threads, "threads")->capture_default_str()->check(integer_from(1, kMaxThreads));
   cmd->callback([options] { run(*options); });
 }
 
