@@ -341,7 +341,17 @@ urdf::ModelInterfaceSharedPtr parse_urdf(const std::string& xml, const std::stri
     const std::string why = handler.last.empty() ? "not a valid URDF" : one_line(handler.last);
     throw InputError(source + ": " + why);
   }
-  check_urdf(*model, source);
+  try {
+    check_urdf(*model, source);
+  } catch (const InputError&) {
+    // A refused link graph may hold a loop of links owning each other (child_links are owning
+    // pointers): cut every link's ties so that the model is freed.
+    for (const auto& entry : model->links_) {
+      entry.second->child_links.clear();
+      entry.second->child_joints.clear();
+    }
+    throw;
+  }
   return model;
 }
 
