@@ -41,11 +41,21 @@ double agent_step(const JointModel& joint, double q, double gamma, double alpha_
   return std::clamp(q + std::clamp(wanted, -reach, reach), joint.lower, joint.upper) - q;
 }
 
+// The target's share of the step. Eq. 4's gamma = D1 / (D1 + D2) gives the COM objective half
+// the step already where the COM is as far from the edge as from the centre, and its pull to the
+// centre balances the target's pull short of targets that need the COM forward (the low ones).
+// Here the COM objective only takes over once the COM is nearer the edge than the centre:
+// min(1, D1 / D2), still 0 on the edge and outside, and above gamma everywhere inside.
+double target_share(const SupportGeometry& g) {
+  if (g.edge_distance <= 0) return 0.0;
+  return g.edge_distance >= g.centre_distance ? 1.0 : g.edge_distance / g.centre_distance;
+}
+
 }  // namespace
 
 void step(const Model& model, const Controller& controller, CycleState& state) {
   AgentData& a = state.agents;
-  const double gamma = a.shared.balance ? a.shared.support.gamma : 1.0;
+  const double gamma = a.shared.balance ? target_share(a.shared.support) : 1.0;
   for (int i = 0; i < model.size(); ++i) {
     const bool free = !controller.locked[i] && !controller.holds.held[i];
     a.step[i] = free ? agent_step(model.joints[i], state.kinematics.q[i], gamma,
