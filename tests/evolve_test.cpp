@@ -42,10 +42,11 @@ TEST(Ga, ChampionNeverGetsWorseAndBeatsTheDefaultGains) {
   const double defaults = p.problem.evaluate(p.problem.genes(p.robot.default_gains)).fitness;
   EXPECT_LE(s.history.front().best, defaults);
   EXPECT_EQ(s.population.front().evaluation.reached, 2);
-  // Measured: the default gains cost 271 J per episode, this run's champion 209 J after five
-  // generations. The threshold (230 J) leaves room for another libm, not for a broken GA.
-  EXPECT_GT(defaults, 250.0);
-  EXPECT_LT(s.population.front().evaluation.fitness, 230.0);
+  // Measured (with the target share min(1, D1/D2)): the default gains cost 263 J per episode, this
+  // run's champion 241 J after five generations. The threshold (250 J) leaves room for another
+  // libm, not for a broken GA.
+  EXPECT_GT(defaults, 255.0);
+  EXPECT_LT(s.population.front().evaluation.fitness, 250.0);
   // The champion's recorded fitness is what its genes give.
   EXPECT_EQ(p.problem.evaluate(s.population.front().genes).fitness, s.population.front().evaluation.fitness);
 }

@@ -1,0 +1,51 @@
+// The target's share of an agent's step (controller.cpp, target_share): min(1, D1 / D2) in place
+// of eq. 4's D1 / (D1 + D2). Checked on every agent, with the support polygon of the stance but no
+// held foot (the hold reshapes the hips' step: hold_test's business), against eq. 4 written out
+// here from the sensed gradients and the support geometry of the COM.
+#include "support/random_posture.hpp"
+
+#include <jointly/core/controller.hpp>
+#include <jointly/robots/robot.hpp>
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+
+namespace jointly {
+namespace {
+
+TEST(TargetShare, StepsBlendTheObjectivesByMinOfOneAndD1OverD2) {
+  const Robot robot = load_robot("hrp2");
+  const Model& model = robot.model;
+  Controller controller = stance_controller(robot, posture(robot, "half-sitting"), robot.default_gains);
+  controller.holds = make_holds(model, {});
+  std::mt19937 rng{20261214};
+  int blended = 0, target_only = 0;
+  for (int trial = 0; trial < 200; ++trial) {
+    // Postures between half-sitting and a random one: the COM anywhere from the centre to outside.
+    const double w = std::uniform_real_distribution<double>(0.0, 0.6)(rng);
+    const Eigen::VectorXd q = (1 - w) * posture(robot, "half-sitting") + w * testing::random_posture(model, rng);
+    CycleState state = make_cycle_state(model, q);
+    sense(model, controller, Vec3(0.4, -0.3, 0.6), state);
+    const SupportGeometry g = support_geometry(controller.support, state.agents.shared.com.head<2>());
+    const double share = g.edge_distance <= 0 ? 0.0 : std::min(1.0, g.edge_distance / g.centre_distance);
+    const AgentData before = state.agents;
+    step(model, controller, state);
+    for (int i = 0; i < model.size(); ++i) {
+      const JointModel& joint = model.joints[i];
+      const double wanted = -share * controller.gains.alpha_target[i] * before.grad_target[i] -
+                            (1 - share) * controller.gains.alpha_com[i] * before.grad_com[i];
+      const double reach = joint.max_speed * controller.period;
+      const double expected = std::clamp(q[i] + std::clamp(wanted, -reach, reach), joint.lower, joint.upper) - q[i];
+      EXPECT_NEAR(state.agents.step[i], expected, 1e-12) << model.joints[i].name << " at trial " << trial;
+    }
+    blended += share > 0 && share < 1;
+    target_only += share == 1;
+  }
+  // Both regimes must occur, or the check says nothing about one of them.
+  EXPECT_GT(blended, 10);
+  EXPECT_GT(target_only, 10);
+}
+
+}  // namespace
+}  // namespace jointly
