@@ -47,8 +47,12 @@ CycleState make_cycle_state(const Model& model, const Eigen::VectorXd& q);
 void sense(const Model& model, const Controller& controller, const Vec3& target, CycleState& state);
 
 // Eq. 4 for every agent that is neither locked nor in a held leg, bounded by its speed and position
-// limits, then the legs follow (step_holding_feet in hold.hpp: a leg vetoes what it cannot
-// follow). Leaves the frames current, and agents.step as what every joint did.
+// limits, with one difference: the target's share is min(1, D1 / D2) instead of gamma =
+// D1 / (D1 + D2) (both from the shared D1, D2), so that the COM objective acts only where the COM
+// is nearer the support edge than its centre; gamma's pull to the centre stalled low targets that
+// need the COM forward (tests/target_share_test.cpp). Then the legs follow (step_holding_feet in
+// hold.hpp: a leg vetoes what it cannot follow). Leaves the frames current, and agents.step as
+// what every joint did.
 void step(const Model& model, const Controller& controller, CycleState& state);
 
 // sense() then step().
