@@ -1,0 +1,51 @@
+// GA checkpoints, read as `jointly evolve --resume` reads OUT/checkpoint.json: the file parsed,
+// then its "state" through ga_state_from_json(). An accepted state must be one the GA can go on
+// from: every number finite, a champion and a history to continue, genomes of one length.
+// TODO(issue 11): when the checkpoint gains a validation against its run config, call it here
+// (with a preset's config on HRP-2) in place of the bare ga_state_from_json().
+#include "fuzz_support.hpp"
+
+#include <jointly/evolve/ga.hpp>
+
+namespace {
+
+void check_evaluation(const jointly::Evaluation& e, const std::string& what) {
+  using jointly::fuzz::require_finite;
+  require_finite(e.fitness, what + " fitness");
+  require_finite(e.worst, what + " worst");
+  require_finite(e.mean.time, what + " time");
+  require_finite(e.mean.distance, what + " distance");
+  require_finite(e.mean.energy, what + " energy");
+  require_finite(e.mean.smoothness, what + " smoothness");
+  for (double f : e.fitness_by_kind) require_finite(f, what + " fitness_by_kind");
+}
+
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  using namespace jointly;
+  const std::string path = fuzz::write_file("checkpoint.json", data, size);
+  GaState s;
+  const bool ok = fuzz::accepted([&] {
+    const Json j = read_json_file(path);
+    const auto state = j.is_object() ? j.find("state") : j.end();
+    s = ga_state_from_json(state != j.end() ? *state : j, path);
+  });
+  if (!ok) return 0;
+  fuzz::require(s.generation >= 0 && s.evaluations >= 0 && s.stalled >= 0, "counters are not negative");
+  fuzz::require(!s.population.empty(), "the population is not empty");
+  fuzz::require(!s.history.empty(), "the history is not empty");
+  const std::size_t genes = s.population.front().genes.size();
+  fuzz::require(genes > 0, "genomes are not empty");
+  for (const Individual& i : s.population) {
+    fuzz::require(i.genes.size() == genes, "genomes have one length");
+    for (double g : i.genes) fuzz::require_finite(g, "gene");
+    check_evaluation(i.evaluation, "individual");
+  }
+  for (const GenerationRecord& r : s.history) {
+    fuzz::require_finite(r.best, "history best");
+    fuzz::require_finite(r.mean, "history mean");
+    check_evaluation(r.champion, "history champion");
+  }
+  return 0;
+}

@@ -1,0 +1,58 @@
+// What every fuzz target shares: the fuzzer's bytes become a file in a temporary directory of
+// this process, and a loader's result is judged. An InputError is the loader's clean refusal;
+// any other exception escaping it, or an accepted input whose result holds a non-finite number
+// (or breaks a promise the loader makes), aborts, which libFuzzer reports as a crash.
+#pragma once
+
+#include <jointly/core/error.hpp>
+#include <jointly/robots/robot.hpp>
+
+#include <Eigen/Core>
+#include <cstddef>
+#include <cstdint>
+#include <string>
+
+namespace jointly::fuzz {
+
+// Writes the bytes to `name` in this process's temporary directory (made on first use, removed
+// at exit) and returns its path.
+std::string write_file(const std::string& name, const std::uint8_t* data, std::size_t size);
+// This process's temporary directory.
+const std::string& temp_dir();
+
+// Prints what went wrong and aborts.
+[[noreturn]] void fail(const std::string& what);
+
+inline void require(bool condition, const std::string& what) {
+  if (!condition) fail(what);
+}
+inline void require_finite(double value, const std::string& what) { require(std::isfinite(value), what + " is not finite"); }
+template <class Derived>
+void require_finite(const Eigen::DenseBase<Derived>& values, const std::string& what) {
+  require(values.allFinite(), what + " holds a non-finite number");
+}
+void require_finite(const Frame& frame, const std::string& what);
+
+// Runs the loader; an InputError is a refusal (false), any other exception aborts.
+template <class Load>
+bool accepted(Load&& load) {
+  try {
+    load();
+    return true;
+  } catch (const InputError&) {
+    return false;
+  } catch (const std::exception& e) {
+    fail(std::string("an exception other than InputError escaped: ") + e.what());
+  } catch (...) {
+    fail("a non-standard exception escaped");
+  }
+}
+
+// A loaded robot: every number finite, joint limits ordered, postures within them, and the
+// forward kinematics and centre of mass of every posture finite.
+void check_robot(const Robot& robot);
+
+// HRP-2 as `jointly` loads it by default, for the targets that read a file about a robot.
+const Robot& hrp2();
+
+}  // namespace jointly::fuzz
