@@ -47,6 +47,11 @@ void fail(const std::string& what) {
   std::abort();
 }
 
+void report(const char* what) {
+  static const bool verbose = std::getenv("JOINTLY_FUZZ_VERBOSE") != nullptr;
+  if (verbose) std::cerr << "jointly fuzz: " << what << std::endl;
+}
+
 void require_finite(const Frame& frame, const std::string& what) {
   require_finite(frame.rotation, what + " rotation");
   require_finite(frame.translation, what + " translation");

@@ -33,13 +33,19 @@ void require_finite(const Eigen::DenseBase<Derived>& values, const std::string& 
 }
 void require_finite(const Frame& frame, const std::string& what);
 
+// With JOINTLY_FUZZ_VERBOSE set, says whether each input was accepted and why not (to check
+// what a seed exercises).
+void report(const char* what);
+
 // Runs the loader; an InputError is a refusal (false), any other exception aborts.
 template <class Load>
 bool accepted(Load&& load) {
   try {
     load();
+    report("accepted");
     return true;
-  } catch (const InputError&) {
+  } catch (const InputError& e) {
+    report(e.what());
     return false;
   } catch (const std::exception& e) {
     fail(std::string("an exception other than InputError escaped: ") + e.what());
