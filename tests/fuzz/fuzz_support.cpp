@@ -61,6 +61,7 @@ void check_robot(const Robot& robot) {
   const Model& m = robot.model;
   require_finite(m.world_from_root, "world_from_root");
   require_finite(m.root_body.mass, "root body mass");
+  require(m.root_body.mass >= 0, "root body mass is not negative");
   require_finite(m.root_body.com, "root body com");
   require(m.bodies.size() == m.joints.size(), "one body per joint");
   for (int i = 0; i < m.size(); ++i) {
@@ -71,6 +72,7 @@ void check_robot(const Robot& robot) {
     require(!std::isnan(j.lower) && !std::isnan(j.upper) && j.lower <= j.upper, at + " limits");
     require_finite(j.max_speed, at + " max_speed");
     require_finite(m.bodies[i].mass, at + " body mass");
+    require(m.bodies[i].mass >= 0, at + " body mass is not negative");
     require_finite(m.bodies[i].com, at + " body com");
   }
   for (const LinkFrame& l : m.links) require_finite(l.offset, "link " + l.name + " offset");

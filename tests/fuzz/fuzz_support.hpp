@@ -11,6 +11,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <string>
+#include <string_view>
 
 namespace jointly::fuzz {
 
@@ -33,6 +34,16 @@ void require_finite(const Eigen::DenseBase<Derived>& values, const std::string& 
 }
 void require_finite(const Frame& frame, const std::string& what);
 
+// An integer read from object[key] holds the file's value (was not narrowed on the way).
+template <class Integer>
+void require_read_as_written(const Json& object, std::string_view key, Integer value, const std::string& what) {
+  const auto it = object.find(key);
+  if (it == object.end() || !it->is_number_integer()) return;
+  const bool same = it->is_number_unsigned() ? value >= 0 && static_cast<std::uint64_t>(value) == it->get<std::uint64_t>()
+                                             : static_cast<std::int64_t>(value) == it->get<std::int64_t>();
+  require(same, what + " " + it->dump() + " was read as " + std::to_string(value));
+}
+
 // With JOINTLY_FUZZ_VERBOSE set, says whether each input was accepted and why not (to check
 // what a seed exercises).
 void report(const char* what);
@@ -54,8 +65,8 @@ bool accepted(Load&& load) {
   }
 }
 
-// A loaded robot: every number finite, joint limits ordered, postures within them, and the
-// forward kinematics and centre of mass of every posture finite.
+// A loaded robot: every number finite, masses not negative, joint limits ordered, postures
+// within them, and the forward kinematics and centre of mass of every posture finite.
 void check_robot(const Robot& robot);
 
 // HRP-2 as `jointly` loads it by default, for the targets that read a file about a robot.

@@ -31,6 +31,21 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   fuzz::require(c.checkpoint_every >= 0, "checkpoint_every is not negative");
   fuzz::require(c.polish_evaluations >= 1, "polish_evaluations is at least 1");
   fuzz::require(c.nlopt.evaluations >= c.ga.population, "NLopt's budget covers a population");
+  const Json& j = c.source;
+  fuzz::require_read_as_written(j, "population", c.ga.population, "population");
+  fuzz::require_read_as_written(j, "generations", c.ga.generations, "generations");
+  fuzz::require_read_as_written(j, "seed", c.seed, "seed");
+  fuzz::require_read_as_written(j, "threads", c.threads, "threads");
+  fuzz::require_read_as_written(j, "checkpoint_every", c.checkpoint_every, "checkpoint_every");
+  if (const auto o = j.find("optimizer"); o != j.end() && o->is_object()) {
+    fuzz::require_read_as_written(*o, "tournament", c.ga.tournament, "tournament");
+    fuzz::require_read_as_written(*o, "elites", c.ga.elites, "elites");
+    fuzz::require_read_as_written(*o, "stall_generations", c.ga.stall_generations, "stall_generations");
+    fuzz::require_read_as_written(*o, "max_evaluations", c.ga.max_evaluations, "max_evaluations");
+    fuzz::require_read_as_written(*o, "polish_evaluations", c.polish_evaluations, "polish_evaluations");
+  }
+  if (const auto s = j.find("scenario"); s != j.end() && s->is_object())
+    fuzz::require_read_as_written(*s, "max_cycles", c.scenario.episode.max_cycles, "scenario max_cycles");
   for (auto [name, fraction] : {std::pair{"crossover_rate", c.ga.crossover_rate},
                                 std::pair{"mutation_rate", c.ga.mutation_rate},
                                 std::pair{"mutation_sigma", c.ga.mutation_sigma}})

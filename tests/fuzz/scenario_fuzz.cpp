@@ -9,6 +9,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   Scenario s;
   if (!fuzz::accepted([&] { s = load_scenario(path); })) return 0;
   fuzz::check_scenario(s);
+  fuzz::require_read_as_written(read_json_file(path), "max_cycles", s.episode.max_cycles, "max_cycles");
   fuzz::accepted([&] { scenario_episodes(fuzz::hrp2(), s); });
   Scenario again;
   fuzz::require(fuzz::accepted([&] { again = read_scenario(scenario_json(s), "record"); }), "the record reads back");
