@@ -1,11 +1,12 @@
 // GA checkpoints, read as `jointly evolve --resume` reads OUT/checkpoint.json: the file parsed,
-// then its "state" through ga_state_from_json(). An accepted state must be one the GA can go on
-// from: every number finite, a champion and a history to continue, genomes of one length.
-// TODO(issue 11): when the checkpoint gains a validation against its run config, call it here
-// (with a preset's config on HRP-2) in place of the bare ga_state_from_json().
+// then validated by read_ga_checkpoint() against the run config it records (read as a run config
+// of its own, on HRP-2), as a resume validates it against the user's config. An accepted state
+// must be one the GA can go on from: every number finite, a champion and a history to continue,
+// genomes of one length.
 #include "fuzz_support.hpp"
 
 #include <jointly/evolve/ga.hpp>
+#include <jointly/runs/run_config.hpp>
 
 namespace {
 
@@ -28,8 +29,13 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   GaState s;
   const bool ok = fuzz::accepted([&] {
     const Json j = read_json_file(path);
-    const auto state = j.is_object() ? j.find("state") : j.end();
-    s = ga_state_from_json(state != j.end() ? *state : j, path);
+    const auto config = j.is_object() ? j.find("config") : j.end();
+    if (config == j.end()) throw InputError(path + ": no config");
+    const RunConfig c = parse_run_config(*config, key_path(path, "config"), fuzz::temp_dir());
+    if (!c.robot.empty() && c.robot != "hrp2") throw InputError(path + ": the fuzz target resumes HRP-2 runs only");
+    const Evaluator evaluator(fuzz::hrp2(), c.scenario, c.fitness);
+    const GainProblem problem(evaluator, c.gene_min, c.gene_max);
+    s = read_ga_checkpoint(j, path, *config, c.ga, problem);
   });
   if (!ok) return 0;
   fuzz::require(s.generation >= 0 && s.evaluations >= 0 && s.stalled >= 0, "counters are not negative");
