@@ -4,6 +4,8 @@
 #include <jointly/core/episode.hpp>
 #include <jointly/robots/robot.hpp>
 
+#include "support/hrp2_episodes.hpp"
+
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
@@ -16,24 +18,8 @@ namespace {
 
 constexpr double kPeriod = 0.005;
 
-struct Hrp2 {
-  Robot robot = load_robot("hrp2");
-  Eigen::VectorXd q0 = posture(robot, robot.start_posture);
-
-  int joint(const std::string& name) const { return robot.model.joint_index(name); }
-
-  Episode reach(const Vec3& target, const std::vector<int>& failed) const {
-    const Controller c = stance_controller(robot, q0, robot.default_gains, failed);
-    EpisodeOptions options;
-    options.record = true;
-    return run_episode(robot.model, c, q0, target, options);
-  }
-};
-
-const Hrp2& hrp2() {
-  static const Hrp2 robot;
-  return robot;
-}
+using testing::hrp2;
+using testing::Hrp2Stance;
 
 std::string names(const std::vector<int>& joints) {
   std::string s;
@@ -126,7 +112,7 @@ using JointMoves = std::vector<std::pair<std::string, double>>;
 // the arm moved by `moves`, then a Gauss-Newton iteration (finite-difference Jacobian of the FK)
 // over the right leg and the left leg's free joints puts the left sole back.
 Eigen::VectorXd closed_posture(int locked, const JointMoves& moves) {
-  const Hrp2& h = hrp2();
+  const Hrp2Stance& h = hrp2();
   Eigen::VectorXd q = h.q0;
   for (const auto& [name, dq] : moves) q[h.joint(name)] += dq;
   std::vector<int> unknowns;
@@ -163,7 +149,7 @@ const std::vector<JointMoves>& reachable_postures() {
 class LeftLegFailure : public ::testing::TestWithParam<int> {};
 
 TEST_P(LeftLegFailure, FootHeldAndReachableTargetsReached) {
-  const Hrp2& h = hrp2();
+  const Hrp2Stance& h = hrp2();
   const Model& model = h.robot.model;
   const int locked = h.joint("LLEG_JOINT" + std::to_string(GetParam()));
   const Controller c = stance_controller(h.robot, h.q0, h.robot.default_gains, {locked});
@@ -196,7 +182,7 @@ TEST_P(LeftLegFailure, FootHeldAndReachableTargetsReached) {
     }
     leg_targets += leg_change > 0.05;
 
-    const Episode e = h.reach(target, {locked});
+    const Episode e = h.reach(target, std::vector<int>{locked});
     EXPECT_EQ(e.outcome, Outcome::reached) << outcome_name(e.outcome) << " at " << e.final_distance << " m";
     expect_locked_and_valid(e, {locked});
   }

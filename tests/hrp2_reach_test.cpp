@@ -3,27 +3,14 @@
 #include <jointly/core/episode.hpp>
 #include <jointly/robots/robot.hpp>
 
+#include "support/hrp2_episodes.hpp"
+
 #include <gtest/gtest.h>
 
 namespace jointly {
 namespace {
 
-struct Hrp2 {
-  Robot robot = load_robot("hrp2");
-  Eigen::VectorXd q0 = posture(robot, robot.start_posture);
-
-  Episode reach(const Vec3& target, const std::vector<std::string>& failed = {}) const {
-    const Controller c = stance_controller(robot, q0, robot.default_gains, joint_indices(robot, failed, "test"));
-    EpisodeOptions options;
-    options.record = true;
-    return run_episode(robot.model, c, q0, target, options);
-  }
-};
-
-const Hrp2& hrp2() {
-  static const Hrp2 robot;
-  return robot;
-}
+using testing::hrp2;
 
 // Every recorded cycle: inside the joint limits, within the speed limit of the previous cycle,
 // the COM projection inside the support polygon.

@@ -1,0 +1,36 @@
+// HRP-2 standing in its start posture, and recorded episodes of it with the default gains: what
+// the episode tests share.
+#pragma once
+
+#include <jointly/core/episode.hpp>
+#include <jointly/robots/robot.hpp>
+
+#include <string>
+#include <vector>
+
+namespace jointly::testing {
+
+struct Hrp2Stance {
+  Robot robot = load_robot("hrp2");
+  Eigen::VectorXd q0 = posture(robot, robot.start_posture);
+
+  int joint(const std::string& name) const { return robot.model.joint_index(name); }
+
+  Episode reach(const Vec3& target, const std::vector<int>& failed = {}) const {
+    const Controller c = stance_controller(robot, q0, robot.default_gains, failed);
+    EpisodeOptions options;
+    options.record = true;
+    return run_episode(robot.model, c, q0, target, options);
+  }
+  Episode reach(const Vec3& target, const std::vector<std::string>& failed) const {
+    return reach(target, joint_indices(robot, failed, "test"));
+  }
+};
+
+// Loaded once for the whole test program.
+inline const Hrp2Stance& hrp2() {
+  static const Hrp2Stance stance;
+  return stance;
+}
+
+}  // namespace jointly::testing
