@@ -15,6 +15,11 @@ include(CheckIPOSupported)
 check_ipo_supported(RESULT ipo_supported OUTPUT ipo_message)
 if(ipo_supported AND CMAKE_BUILD_TYPE STREQUAL "Release")
   set(CMAKE_INTERPROCEDURAL_OPTIMIZATION ON)
+  # The installed static libraries must also link into projects built without LTO: keep machine
+  # code beside GCC's intermediate language in every object.
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    add_compile_options(-ffat-lto-objects)
+  endif()
 endif()
 
 option(JOINTLY_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
@@ -52,11 +57,13 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(URDFDOM REQUIRED IMPORTED_TARGET urdfdom)
 
 include(cmake/Embed.cmake)
+include(cmake/Package.cmake)
 add_subdirectory(core)
 add_subdirectory(robots)
 add_subdirectory(fitness)
 add_subdirectory(evolve)
 add_subdirectory(runs)
+jointly_install_package()
 
 include(CTest)
 if(BUILD_TESTING)

@@ -5,5 +5,5 @@ add_library(jointly_core
   src/hold.cpp
   src/model.cpp
   src/support.cpp)
-target_include_directories(jointly_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+jointly_public_library(jointly_core core ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(jointly_core PUBLIC Eigen3::Eigen)

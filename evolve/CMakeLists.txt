@@ -1,3 +1,3 @@
 add_library(jointly_evolve src/ga.cpp src/nlopt_optimizer.cpp src/problem.cpp)
-target_include_directories(jointly_evolve PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+jointly_public_library(jointly_evolve evolve ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(jointly_evolve PUBLIC jointly_fitness TBB::tbb PRIVATE ${jointly_nlopt})

@@ -1,3 +1,3 @@
 add_library(jointly_fitness src/fitness.cpp src/metrics.cpp src/reachability.cpp src/scenario.cpp)
-target_include_directories(jointly_fitness PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+jointly_public_library(jointly_fitness fitness ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(jointly_fitness PUBLIC jointly_robots PRIVATE ${jointly_nlopt})

@@ -10,3 +10,4 @@ target_link_libraries(jointly_runs PUBLIC jointly_evolve CLI11::CLI11)
 
 add_executable(jointly src/main.cpp)
 target_link_libraries(jointly PRIVATE jointly_runs)
+target_compile_definitions(jointly PRIVATE JOINTLY_VERSION="${PROJECT_VERSION}")

@@ -6,6 +6,7 @@
 
 int main(int argc, char** argv) {
   CLI::App app{"jointly: one gradient-descent agent per joint (Lucidarme's distributed architecture)"};
+  app.set_version_flag("--version", "jointly " JOINTLY_VERSION);
   app.require_subcommand(1);
   jointly::add_robot_command(app);
   jointly::add_reach_command(app);
