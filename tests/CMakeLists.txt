@@ -10,3 +10,14 @@ target_compile_definitions(jointly_tests PRIVATE
 add_dependencies(jointly_tests jointly)
 include(GoogleTest)
 gtest_discover_tests(jointly_tests DISCOVERY_TIMEOUT 60)
+
+# `jointly view`'s page in headless Chromium (tests/browser/viewer_test.mjs); it skips (exit 77)
+# without Chromium or the three.js cache, and is skipped here without node: scripts/setup installs
+# all three.
+find_program(JOINTLY_NODE node)
+if(JOINTLY_NODE)
+  add_test(NAME viewer_in_chromium COMMAND ${JOINTLY_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/browser/viewer_test.mjs $<TARGET_FILE:jointly>)
+else()
+  add_test(NAME viewer_in_chromium COMMAND sh -c "echo 'skipped: node not found (scripts/setup installs it)'; exit 77")
+endif()
+set_tests_properties(viewer_in_chromium PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)

@@ -13,6 +13,7 @@ int main(int argc, char** argv) {
   jointly::add_compare_command(app);
   jointly::add_certify_command(app);
   jointly::add_tolerance_command(app);
+  jointly::add_view_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::Success& e) {

@@ -85,6 +85,7 @@ void run(ReachCommand c) {
     full["period"] = controller.period;
     full["support_polygon"] = Json::array();
     for (const Vec2& v : controller.support.vertices) full["support_polygon"].push_back({v.x(), v.y()});
+    if (!controller.support.empty()) full["support_centre"] = {controller.support.centre.x(), controller.support.centre.y()};
     full.update(trace_json(robot, e));
     write_json_atomically(c.out_file, full);
   }

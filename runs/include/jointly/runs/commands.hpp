@@ -11,5 +11,6 @@ void add_evolve_command(CLI::App& app);
 void add_compare_command(CLI::App& app);
 void add_certify_command(CLI::App& app);
 void add_tolerance_command(CLI::App& app);
+void add_view_command(CLI::App& app);
 
 }  // namespace jointly

@@ -1,0 +1,271 @@
+// `jointly view`: a recorded episode (reach --out) as one HTML page that plays it back in 3D.
+//
+// The page is self-contained: the episode, the viewer script (runs/viewer/viewer.js) and the
+// pinned three.js, inlined as data: URLs in an import map, so it opens offline. three.js is not
+// part of the source tree: scripts/setup fetches it into a cache, found at JOINTLY_THREE_DIR
+// (the environment, else the directory configured at build time).
+#include "cli_common.hpp"
+
+#include <jointly/core/error.hpp>
+#include <jointly/fitness/scenario.hpp>
+#include <jointly/robots/json_input.hpp>
+#include <jointly/runs/commands.hpp>
+#include <jointly/runs/output.hpp>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <memory>
+#include <set>
+
+namespace jointly {
+
+// runs/viewer/, embedded at build time.
+std::string_view viewer_page_template();
+std::string_view viewer_script();
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct ViewCommand {
+  std::string episode_file;
+  std::string out_file;  // empty: the episode's path with .html
+};
+
+// Positions to 10 µm and readings to 1e-6: the page stays small and the picture is the same.
+double rounded(double v, double step) { return std::round(v / step) * step; }
+constexpr double kPositionStep = 1e-5, kReadingStep = 1e-6;
+
+void append_point(Json& out, const Vec3& p) {
+  for (int k = 0; k < 3; ++k) out.push_back(rounded(p[k], kPositionStep));
+}
+Json rounded_point(const Vec3& p) {
+  Json out = Json::array();
+  append_point(out, p);
+  return out;
+}
+
+// What an episode must hold; the message says what the file is not.
+void require_episode(const Json& episode, const std::string& file) {
+  if (!episode.is_object()) throw InputError(file + ": expected an episode (an object written by jointly reach --out)");
+  for (const char* key : {"trace", "skeleton", "joints"})
+    if (!episode.contains(key))
+      throw InputError(key_path(file, key) + ": missing; not an episode written by jointly reach --out");
+}
+
+void require_length(const Json& list, std::size_t expected, const std::string& where, const std::string& because) {
+  if (list.size() != expected)
+    throw InputError(where + ": " + std::to_string(list.size()) + " entries, but " + because + " has " + std::to_string(expected));
+}
+
+struct Skeleton {
+  Json bodies = Json::array(), parents = Json::array();
+};
+
+Skeleton read_skeleton(const Json& skeleton, const std::string& where) {
+  Skeleton s;
+  const std::string bodies_at = key_path(where, "bodies"), parents_at = key_path(where, "parents");
+  const Json& bodies = array(required(skeleton, "bodies", where), bodies_at, "body names");
+  const Json& parents = array(required(skeleton, "parents", where), parents_at, "parent indices");
+  if (bodies.empty()) throw InputError(bodies_at + ": no body");
+  require_length(parents, bodies.size(), parents_at, "skeleton.bodies");
+  for (std::size_t b = 0; b < bodies.size(); ++b) {
+    const std::string at = "[" + std::to_string(b) + "]";
+    s.bodies.push_back(text(bodies[b], key_path(bodies_at, at)));
+    s.parents.push_back(integer_within(parents[b], key_path(parents_at, at), -1, static_cast<long long>(bodies.size()) - 1));
+  }
+  return s;
+}
+
+// The per-cycle readings the page shows: every key that is a number in every cycle.
+std::set<std::string> reading_keys(const Json& trace) {
+  std::set<std::string> keys;
+  for (const auto& [key, value] : trace.front().items())
+    if (value.is_number()) keys.insert(key);
+  for (const Json& cycle : trace)
+    std::erase_if(keys, [&](const std::string& key) { return !cycle.contains(key) || !cycle[key].is_number(); });
+  return keys;
+}
+
+// The trace as the page reads it: per frame, every body's position (flat x y z ...), the hand and
+// the COM, and the readings as one series per key. Every length is checked against the skeleton
+// and the joints.
+Json read_frames(const Json& trace, const std::string& where, std::size_t body_count, std::size_t joint_count, Json& series) {
+  if (trace.empty()) throw InputError(where + ": no cycle");
+  Json bodies = Json::array(), hands = Json::array(), coms = Json::array();
+  for (std::size_t k = 0; k < trace.size(); ++k) {
+    const std::string at = key_path(where, "[" + std::to_string(k) + "]");
+    const Json& cycle = trace[k];
+    if (!cycle.is_object()) throw InputError(at + ": expected a cycle record, got " + shown(cycle));
+    require_length(array(required(cycle, "q", at), key_path(at, "q"), "joint angles"), joint_count, key_path(at, "q"), "joints");
+    const std::string bodies_at = key_path(at, "bodies");
+    const Json& positions = array(required(cycle, "bodies", at), bodies_at, "body positions");
+    require_length(positions, body_count, bodies_at, "skeleton.bodies");
+    Json flat = Json::array();
+    for (std::size_t b = 0; b < body_count; ++b) append_point(flat, vec3(positions[b], key_path(bodies_at, "[" + std::to_string(b) + "]")));
+    bodies.push_back(std::move(flat));
+    hands.push_back(rounded_point(vec3(required(cycle, "hand", at), key_path(at, "hand"))));
+    coms.push_back(rounded_point(vec3(required(cycle, "com", at), key_path(at, "com"))));
+    for (const char* key : {"gamma", "target_distance"}) finite_number(required(cycle, key, at), key_path(at, key));
+  }
+  for (const std::string& key : reading_keys(trace)) {
+    Json values = Json::array();
+    for (std::size_t k = 0; k < trace.size(); ++k)
+      values.push_back(rounded(finite_number(trace[k][key], key_path(where, "[" + std::to_string(k) + "]." + key)), kReadingStep));
+    series[key] = std::move(values);
+  }
+  return {{"bodies", std::move(bodies)}, {"hand", std::move(hands)}, {"com", std::move(coms)}};
+}
+
+Json read_floor_points(const Json& points, const std::string& where) {
+  Json out = Json::array();
+  for (std::size_t k = 0; k < array(points, where, "[x, y] vertices").size(); ++k) {
+    const std::string at = key_path(where, "[" + std::to_string(k) + "]");
+    const Json& v = points[k];
+    if (!v.is_array() || v.size() != 2) throw InputError(at + ": expected [x, y], got " + shown(v));
+    out.push_back({rounded(number_within(v[0], at + "[0]", -kMaxLength, kMaxLength), kPositionStep),
+                   rounded(number_within(v[1], at + "[1]", -kMaxLength, kMaxLength), kPositionStep)});
+  }
+  return out;
+}
+
+// The episode as the page reads it (viewer.js): the summary, the skeleton, the floor, the
+// frames and the series; the optional extras of a task (waypoints, active_waypoint, hand_speed)
+// when the episode has them. Keys the page does not draw are left out.
+Json view_data(const Json& episode, const std::string& file) {
+  require_episode(episode, file);
+  const Skeleton skeleton = read_skeleton(episode["skeleton"], key_path(file, "skeleton"));
+  const std::size_t joint_count = array(episode["joints"], key_path(file, "joints"), "joint names").size();
+  Json view = {{"source", fs::path(file).filename().string()},
+               {"robot", text(required(episode, "robot", file), key_path(file, "robot"))},
+               {"outcome", text(required(episode, "outcome", file), key_path(file, "outcome"))},
+               {"cycles", integer_within(required(episode, "cycles", file), key_path(file, "cycles"), 0, kMaxCycles)},
+               {"period", number_within(required(episode, "period", file), key_path(file, "period"), 1e-9, 1000)},
+               {"target", rounded_point(vec3(required(episode, "target", file), key_path(file, "target")))},
+               {"support_polygon", read_floor_points(required(episode, "support_polygon", file), key_path(file, "support_polygon"))},
+               {"bodies", skeleton.bodies},
+               {"parents", skeleton.parents},
+               {"series", Json::object()}};
+  if (episode.contains("support_centre"))
+    view["support_centre"] = read_floor_points(Json::array({episode["support_centre"]}), key_path(file, "support_centre"))[0];
+  const std::string trace_at = key_path(file, "trace");
+  view["frames"] = read_frames(array(episode["trace"], trace_at, "cycle records"), trace_at, skeleton.bodies.size(),
+                               joint_count, view["series"]);
+  if (const auto task = episode.find("task"); task != episode.end() && task->is_object() && task->contains("waypoints")) {
+    const std::string at = key_path(key_path(file, "task"), "waypoints");
+    Json waypoints = Json::array();
+    for (std::size_t k = 0; k < array((*task)["waypoints"], at, "[x, y, z] points").size(); ++k)
+      waypoints.push_back(rounded_point(vec3((*task)["waypoints"][k], key_path(at, "[" + std::to_string(k) + "]"))));
+    view["waypoints"] = std::move(waypoints);
+  }
+  return view;
+}
+
+// The pinned three.js as modules the page can import offline.
+struct ThreeModules {
+  std::string core, module, orbit_controls;
+};
+
+std::string three_directory() {
+  const char* configured = std::getenv("JOINTLY_THREE_DIR");
+  return configured != nullptr && *configured != '\0' ? configured : JOINTLY_THREE_DIR;
+}
+
+ThreeModules read_three() {
+  const std::string directory = three_directory();
+  const fs::path package = fs::path(directory) / "node_modules" / "three";
+  const std::string missing = "three.js " JOINTLY_THREE_VERSION " not found in " + directory +
+                              " (JOINTLY_THREE_DIR): run scripts/setup to fetch it";
+  std::error_code ec;
+  if (!fs::is_regular_file(package / "package.json", ec)) throw InputError(missing);
+  const Json manifest = read_json_file((package / "package.json").string());
+  if (manifest.value("version", "") != JOINTLY_THREE_VERSION)
+    throw InputError((package / "package.json").string() + ": version: " + shown(manifest.value("version", Json())) +
+                     ", jointly view needs " JOINTLY_THREE_VERSION ": run scripts/setup");
+  constexpr std::size_t kMaxModuleBytes = std::size_t{16} << 20;
+  const auto read = [&](const char* relative) { return read_input_file((package / relative).string(), kMaxModuleBytes); };
+  ThreeModules three{read("build/three.core.js"), read("build/three.module.js"),
+                     read("examples/jsm/controls/OrbitControls.js")};
+  // three.module.js imports its core by a relative path, which a data: URL cannot resolve: it
+  // gets the core's import-map name instead.
+  const std::string relative = "'./three.core.js'", mapped = "'three/build/three.core.js'";
+  std::size_t replaced = 0;
+  for (std::size_t at = three.module.find(relative); at != std::string::npos; at = three.module.find(relative, at + mapped.size())) {
+    three.module.replace(at, relative.size(), mapped);
+    ++replaced;
+  }
+  if (replaced == 0) throw InputError((package / "build/three.module.js").string() + ": does not import ./three.core.js; not three.js " JOINTLY_THREE_VERSION);
+  return three;
+}
+
+std::string base64(std::string_view bytes) {
+  static constexpr char kDigits[] = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string out;
+  out.reserve((bytes.size() + 2) / 3 * 4);
+  for (std::size_t k = 0; k < bytes.size(); k += 3) {
+    const std::size_t n = std::min<std::size_t>(3, bytes.size() - k);
+    std::uint32_t word = 0;
+    for (std::size_t i = 0; i < 3; ++i) word = word << 8 | (i < n ? static_cast<unsigned char>(bytes[k + i]) : 0u);
+    for (std::size_t i = 0; i < 4; ++i) out.push_back(i <= n ? kDigits[(word >> (18 - 6 * i)) & 63] : '=');
+  }
+  return out;
+}
+
+std::string module_url(std::string_view source) { return "data:text/javascript;base64," + base64(source); }
+
+std::string import_map(const ThreeModules& three) {
+  const Json map = {{"imports",
+                     {{"three", module_url(three.module)},
+                      {"three/build/three.core.js", module_url(three.core)},
+                      {"three/addons/controls/OrbitControls.js", module_url(three.orbit_controls)}}}};
+  return map.dump();
+}
+
+// JSON inside <script>: no '<' at all, so nothing in it can close the element.
+std::string script_json(const Json& json, const std::string& where) {
+  std::string text = json_output_text(json, where, -1), out;
+  out.reserve(text.size());
+  for (char c : text) out += c == '<' ? std::string("\\u003c") : std::string(1, c);
+  return out;
+}
+
+// The template with each {{NAME}} replaced once; inserted text is not searched again.
+std::string fill(std::string_view page, const std::vector<std::pair<std::string, std::string>>& parts) {
+  std::string out;
+  for (const auto& [name, text] : parts) {
+    const std::string mark = "{{" + name + "}}";
+    const std::size_t at = page.find(mark);
+    if (at == std::string_view::npos) throw std::logic_error("viewer.html has no " + mark);
+    out.append(page.substr(0, at)).append(text);
+    page.remove_prefix(at + mark.size());
+  }
+  return out.append(page);
+}
+
+std::string default_out_file(const std::string& episode_file) {
+  return fs::path(episode_file).replace_extension(".html").string();
+}
+
+void run(const ViewCommand& c) {
+  const std::string out_file = c.out_file.empty() ? default_out_file(c.episode_file) : c.out_file;
+  if (fs::path(out_file) == fs::path(c.episode_file)) throw InputError(out_file + ": --out would overwrite the episode");
+  check_writable_file(out_file);
+  const Json view = view_data(read_json_file(c.episode_file), c.episode_file);
+  const ThreeModules three = read_three();
+  write_file_atomically(out_file, fill(viewer_page_template(), {{"IMPORT_MAP", import_map(three)},
+                                                                {"EPISODE", script_json(view, c.episode_file)},
+                                                                {"VIEWER", std::string(viewer_script())}}));
+}
+
+}  // namespace
+
+void add_view_command(CLI::App& app) {
+  auto options = std::make_shared<ViewCommand>();
+  CLI::App* cmd = app.add_subcommand("view", "Write an episode (reach --out) as an HTML page that plays it back in 3D");
+  cmd->add_option("episode", options->episode_file, "the episode (JSON written by jointly reach --out)")->required();
+  cmd->add_option("--out", options->out_file, "the page to write (default: the episode's path with .html)");
+  cmd->callback([options] { run(*options); });
+}
+
+}  // namespace jointly
