@@ -34,11 +34,12 @@ struct ViewCommand {
 };
 
 // Positions to 10 µm and readings to 1e-6: the page stays small and the picture is the same.
-double rounded(double v, double step) { return std::round(v / step) * step; }
-constexpr double kPositionStep = 1e-5, kReadingStep = 1e-6;
+// (Dividing by a power of ten gives the double nearest the decimal: 0.3, not 0.30000000000000004.)
+double rounded(double v, double per_unit) { return std::round(v * per_unit) / per_unit; }
+constexpr double kPositionsPerMetre = 1e5, kReadingsPerUnit = 1e6;
 
 void append_point(Json& out, const Vec3& p) {
-  for (int k = 0; k < 3; ++k) out.push_back(rounded(p[k], kPositionStep));
+  for (int k = 0; k < 3; ++k) out.push_back(rounded(p[k], kPositionsPerMetre));
 }
 Json rounded_point(const Vec3& p) {
   Json out = Json::array();
@@ -112,7 +113,7 @@ Json read_frames(const Json& trace, const std::string& where, std::size_t body_c
   for (const std::string& key : reading_keys(trace)) {
     Json values = Json::array();
     for (std::size_t k = 0; k < trace.size(); ++k)
-      values.push_back(rounded(finite_number(trace[k][key], key_path(where, "[" + std::to_string(k) + "]." + key)), kReadingStep));
+      values.push_back(rounded(finite_number(trace[k][key], key_path(where, "[" + std::to_string(k) + "]." + key)), kReadingsPerUnit));
     series[key] = std::move(values);
   }
   return {{"bodies", std::move(bodies)}, {"hand", std::move(hands)}, {"com", std::move(coms)}};
@@ -124,8 +125,8 @@ Json read_floor_points(const Json& points, const std::string& where) {
     const std::string at = key_path(where, "[" + std::to_string(k) + "]");
     const Json& v = points[k];
     if (!v.is_array() || v.size() != 2) throw InputError(at + ": expected [x, y], got " + shown(v));
-    out.push_back({rounded(number_within(v[0], at + "[0]", -kMaxLength, kMaxLength), kPositionStep),
-                   rounded(number_within(v[1], at + "[1]", -kMaxLength, kMaxLength), kPositionStep)});
+    out.push_back({rounded(number_within(v[0], at + "[0]", -kMaxLength, kMaxLength), kPositionsPerMetre),
+                   rounded(number_within(v[1], at + "[1]", -kMaxLength, kMaxLength), kPositionsPerMetre)});
   }
   return out;
 }
