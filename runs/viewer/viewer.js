@@ -38,7 +38,13 @@ function episodeBounds() {
 }
 
 const canvas = document.getElementById('view');
-const renderer = new THREE.WebGLRenderer({ canvas, antialias: true });
+let renderer;
+try {
+  renderer = new THREE.WebGLRenderer({ canvas, antialias: true });
+} catch (error) {
+  document.getElementById('message').textContent = `This page needs WebGL, which this browser does not give it (${error.message}).`;
+  throw error;
+}
 renderer.setPixelRatio(window.devicePixelRatio);
 const scene = new THREE.Scene();
 scene.background = new THREE.Color(colours.background);
@@ -184,6 +190,9 @@ document.getElementById('title').textContent = `${episode.robot}: ${episode.sour
 document.title = `jointly: ${episode.source}`;
 row('outcome').textContent = `${episode.outcome} after ${episode.cycles} cycles`;
 const cycleCell = row('cycle'), timeCell = row('time');
+// Without a support polygon (a fixed-base arm) there is no balance to show.
+const hasSupport = episode.support_polygon.length >= 3;
+if (!hasSupport) for (const key of ['support_margin', 'com_distance']) delete episode.series[key];
 const rank = (key) => (key in seriesRows ? Object.keys(seriesRows).indexOf(key) : Infinity);
 const seriesKeys = Object.keys(episode.series).sort((a, b) => rank(a) - rank(b) || a.localeCompare(b));
 const seriesCells = seriesKeys.map((key) => {
@@ -192,7 +201,7 @@ const seriesCells = seriesKeys.map((key) => {
 });
 document.getElementById('legend').innerHTML = [
   ['robot', colours.link], ['hand', colours.hand], ['hand path', colours.path], ['target', colours.target],
-  ['support polygon', colours.support], ['COM and its floor projection', colours.com],
+  ...(hasSupport ? [['support polygon', colours.support]] : []), ['COM and its floor projection', colours.com],
   ...(markers.waypoints.length ? [['waypoints', colours.waypoint]] : []),
 ].map(([label, c]) => `<span class="swatch" style="background:#${c.toString(16).padStart(6, '0')}"></span>${label}`).join('<br>');
 
@@ -272,4 +281,5 @@ window.jointlyViewer = {
     return [rect.left + ((p.x + 1) / 2) * rect.width, rect.top + ((1 - p.y) / 2) * rect.height];
   },
   ready: true,
+  readyAt: performance.now(),  // ms since the page's navigation started
 };

@@ -72,11 +72,27 @@ browser.stdio[4].on('data', (chunk) => {
   for (let end; (end = received.indexOf(0)) >= 0; received = received.subarray(end + 1)) {
     const message = JSON.parse(received.subarray(0, end).toString('utf8'));
     if (message.id === undefined) listeners.forEach((listen) => listen(message));
-    else if (message.error) replies.get(message.id).reject(new Error(`${message.error.message}`));
-    else replies.get(message.id).resolve(message.result);
+    else {
+      const reply = replies.get(message.id);
+      replies.delete(message.id);
+      if (message.error) reply.reject(new Error(message.error.message));
+      else reply.resolve(message.result);
+    }
   }
 });
+browser.stdio[3].on('error', () => {});  // writing to a browser that died: its exit says why
+// A browser that dies, or hangs, fails the test at once rather than at ctest's timeout.
+let browserGone = null;
+browser.once('exit', (code, signal) => {
+  browserGone = new Error(`chromium exited (${signal ?? code}): ${browserLog.slice(-2000)}`);
+  for (const { reject } of replies.values()) reject(browserGone);
+});
+const watchdog = setTimeout(() => {
+  check(false, 'the test finished within 90 s');
+  process.exit(1);
+}, 90000);
 function send(method, params = {}, sessionId = undefined) {
+  if (browserGone) return Promise.reject(browserGone);
   const id = nextId++;
   browser.stdio[3].write(JSON.stringify({ id, method, params, sessionId }) + '\0');
   return new Promise((resolve, reject) => replies.set(id, { resolve, reject }));
@@ -184,7 +200,9 @@ async function main() {
 
   check(consoleErrors.length === 0, `no console error${consoleErrors.length ? ': ' + consoleErrors.join(' | ') : ''}`);
   check(foreignRequests.length === 0, `no request leaves the page${foreignRequests.length ? ': ' + foreignRequests.join(' ') : ''}`);
-  console.log(`measured: page ${(fs.statSync(pageFile).size / 1e6).toFixed(2)} MB, ready ${loadMs.toFixed(0)} ms after navigating`);
+  const readyAt = await evaluate('jointlyViewer.readyAt');
+  console.log(`measured: page ${(fs.statSync(pageFile).size / 1e6).toFixed(2)} MB, ready ${loadMs.toFixed(0)} ms after ` +
+              `navigating (${readyAt.toFixed(0)} ms by the page's clock)`);
 }
 
 // --- Pictures: the colours the page draws with (viewer.js), shaded or antialiased.
@@ -241,8 +259,11 @@ try {
 } catch (e) {
   check(false, `the test ran to its end: ${e.message}\n${browserLog.slice(-2000)}`);
 }
-const exited = new Promise((resolve) => browser.once('exit', resolve));
-browser.kill();
-await exited;  // before the profile directory is removed
+clearTimeout(watchdog);
+if (!browserGone) {
+  const exited = new Promise((resolve) => browser.once('exit', resolve));
+  browser.kill();
+  await exited;  // before the profile directory is removed
+}
 console.log(failures.length ? `${failures.length} check(s) failed` : 'all checks passed');
 process.exit(failures.length ? 1 : 0);
