@@ -98,7 +98,7 @@ TEST_F(ViewCli, ThePageHoldsTheEpisodeAndThreeJsAndRefersToNothingOutside) {
   EXPECT_NE(controls.find("class OrbitControls"), std::string::npos);
   EXPECT_NE(controls.find("from 'three'"), std::string::npos);
 
-  const json view = json::parse(script_body(page, "<script type=\"application/json\" id=\"episode\">"));
+  const json view = json::parse(script_body(page, "<script type=\"application/json\" id=\"episodes\">"))["episodes"][0];
   const json e = episode();
   ASSERT_EQ(view["frames"]["hand"].size(), e["trace"].size());
   for (std::size_t k = 0; k < e["trace"].size(); ++k) {
@@ -128,11 +128,26 @@ TEST_F(ViewCli, ExtrasOfATaskReachThePageUnknownKeysDoNot) {
   const std::string task_file = file("task.json", e.dump());
   const CliResult r = run("view " + task_file + " --out " + page_file);
   ASSERT_EQ(r.status, 0) << r.err;
-  const json view = json::parse(script_body(slurp(page_file), "<script type=\"application/json\" id=\"episode\">"));
+  const json view = json::parse(script_body(slurp(page_file), "<script type=\"application/json\" id=\"episodes\">"))["episodes"][0];
   EXPECT_EQ(view["waypoints"], e["task"]["waypoints"]);
   EXPECT_EQ(view["series"]["active_waypoint"][25], 1);
   EXPECT_NEAR(view["series"]["hand_speed"][30].get<double>(), 0.03, 1e-12);
   EXPECT_FALSE(view["series"].contains("note"));
+}
+
+TEST_F(ViewCli, SeveralEpisodesShareOnePage) {
+  if (!three_available()) GTEST_SKIP() << "three.js is not in its cache: run scripts/setup";
+  const std::string longer = (dir / "longer.json").string();
+  ASSERT_EQ(run("reach --target 0.25 -0.15 0.05 --max-cycles 60 --out " + longer).status, 0);
+  expect_rejected("view " + episode_file + " " + longer, {"--out", "more than one episode"});
+  const CliResult r = run("view " + episode_file + " " + longer + " --out " + page_file);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const json episodes = json::parse(script_body(slurp(page_file), "<script type=\"application/json\" id=\"episodes\">"))["episodes"];
+  ASSERT_EQ(episodes.size(), 2u);
+  EXPECT_EQ(episodes[0]["source"], "episode.json");
+  EXPECT_EQ(episodes[1]["source"], "longer.json");
+  EXPECT_EQ(episodes[0]["frames"]["hand"].size(), 41u);
+  EXPECT_EQ(episodes[1]["frames"]["hand"].size(), 61u);
 }
 
 TEST_F(ViewCli, AFileThatIsNotAnEpisodeIsRefused) {

@@ -1,4 +1,5 @@
-// `jointly view`: a recorded episode (reach --out) as one HTML page that plays it back in 3D.
+// `jointly view`: recorded episodes (reach --out) as one HTML page that plays them back in 3D,
+// several overlaid on one time line (the same task under different gains, say).
 //
 // The page is self-contained: the episode, the viewer script (runs/viewer/viewer.js) and the
 // pinned three.js, inlined as data: URLs in an import map, so it opens offline. three.js is not
@@ -29,8 +30,8 @@ namespace {
 namespace fs = std::filesystem;
 
 struct ViewCommand {
-  std::string episode_file;
-  std::string out_file;  // empty: the episode's path with .html
+  std::vector<std::string> episode_files;
+  std::string out_file;  // empty: the episode's path with .html (one episode only)
 };
 
 // Positions to 10 µm and readings to 1e-6: the page stays small and the picture is the same.
@@ -244,18 +245,22 @@ std::string fill(std::string_view page, const std::vector<std::pair<std::string,
   return out.append(page);
 }
 
-std::string default_out_file(const std::string& episode_file) {
-  return fs::path(episode_file).replace_extension(".html").string();
+std::string out_file_of(const ViewCommand& c) {
+  if (!c.out_file.empty()) return c.out_file;
+  if (c.episode_files.size() > 1) throw InputError("--out: required with more than one episode");
+  return fs::path(c.episode_files.front()).replace_extension(".html").string();
 }
 
 void run(const ViewCommand& c) {
-  const std::string out_file = c.out_file.empty() ? default_out_file(c.episode_file) : c.out_file;
-  if (fs::path(out_file) == fs::path(c.episode_file)) throw InputError(out_file + ": --out would overwrite the episode");
+  const std::string out_file = out_file_of(c);
+  for (const std::string& episode_file : c.episode_files)
+    if (fs::path(out_file) == fs::path(episode_file)) throw InputError(out_file + ": --out would overwrite the episode");
   check_writable_file(out_file);
-  const Json view = view_data(read_json_file(c.episode_file), c.episode_file);
+  Json episodes = Json::array();
+  for (const std::string& episode_file : c.episode_files) episodes.push_back(view_data(read_json_file(episode_file), episode_file));
   const ThreeModules three = read_three();
   write_file_atomically(out_file, fill(viewer_page_template(), {{"IMPORT_MAP", import_map(three)},
-                                                                {"EPISODE", script_json(view, c.episode_file)},
+                                                                {"EPISODES", script_json({{"episodes", episodes}}, out_file)},
                                                                 {"VIEWER", std::string(viewer_script())}}));
 }
 
@@ -263,9 +268,10 @@ void run(const ViewCommand& c) {
 
 void add_view_command(CLI::App& app) {
   auto options = std::make_shared<ViewCommand>();
-  CLI::App* cmd = app.add_subcommand("view", "Write an episode (reach --out) as an HTML page that plays it back in 3D");
-  cmd->add_option("episode", options->episode_file, "the episode (JSON written by jointly reach --out)")->required();
-  cmd->add_option("--out", options->out_file, "the page to write (default: the episode's path with .html)");
+  CLI::App* cmd = app.add_subcommand("view", "Write episodes (reach --out) as an HTML page that plays them back in 3D");
+  cmd->add_option("episodes", options->episode_files, "episodes (JSON written by jointly reach --out); several are overlaid")
+      ->required();
+  cmd->add_option("--out", options->out_file, "the page to write (default, for one episode: its path with .html)");
   cmd->callback([options] { run(*options); });
 }
 

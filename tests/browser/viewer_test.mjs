@@ -6,7 +6,8 @@
 //   - at the last frame the hand marker is drawn within a few pixels of the target;
 //   - clicking the middle of the time slider shows the middle cycle, the hand at that cycle's
 //     recorded position (read back from the page, and seen in the screenshot);
-//   - play advances the frames.
+//   - play advances the frames;
+//   - a page of two episodes (the second with failed agents) loads and shows the first robot.
 // Chromium is driven through its DevTools protocol over a pipe (--remote-debugging-pipe): no
 // WebSocket, no driver package whose pinned browser revision could drift from Debian's chromium.
 //
@@ -56,6 +57,14 @@ if (view.status === 2 && view.err.includes('scripts/setup')) skip(view.err.trim(
 if (view.status !== 0) throw new Error(`jointly view failed: ${view.err}`);
 const episode = JSON.parse(fs.readFileSync(episodeFile, 'utf8'));
 const last = episode.trace.length - 1;
+// A second episode of the same task with two failed agents, overlaid on the first in one page.
+const failedFile = path.join(dir, 'failed.json'), bothFile = path.join(dir, 'both.html');
+for (const args of [['reach', '--target', '0.25', '-0.15', '0.05', '--fail', 'RARM_JOINT3,CHEST_JOINT0', '--out', failedFile],
+                    ['view', episodeFile, failedFile, '--out', bothFile]]) {
+  const r = jointlyRun(args);
+  if (r.status !== 0) throw new Error(`jointly ${args[0]} failed: ${r.err}`);
+}
+const failedCycles = JSON.parse(fs.readFileSync(failedFile, 'utf8')).trace.length;
 
 // --- DevTools protocol over the pipe: fd 3 to the browser, fd 4 from it, NUL-separated JSON.
 const browser = spawn(chromium, [
@@ -121,16 +130,19 @@ async function main() {
     return r.result.value;
   };
 
-  const started = performance.now();
-  await page('Page.navigate', { url: pathToFileURL(pageFile).href });
-  let ready = false;
-  while (!ready && performance.now() - started < 30000) {
-    ready = await evaluate('window.jointlyViewer?.ready === true');
-    if (!ready) await sleep(20);
-  }
-  const loadMs = performance.now() - started;
-  check(ready, `the page reports ready (${loadMs.toFixed(0)} ms after navigating)`);
-  if (!ready) return;
+  // Navigates to a page and waits until it says it is ready: the time that took, or null.
+  const open = async (file) => {
+    const started = performance.now();
+    await page('Page.navigate', { url: pathToFileURL(file).href });
+    for (let ready = false; performance.now() - started < 30000; await sleep(20)) {
+      ready = await evaluate('window.jointlyViewer?.ready === true');
+      if (ready) return performance.now() - started;
+    }
+    return null;
+  };
+  const loadMs = await open(pageFile);
+  check(loadMs !== null, `the page reports ready (${loadMs?.toFixed(0)} ms after navigating)`);
+  if (loadMs === null) return;
   const frameCount = await evaluate('jointlyViewer.frameCount');
   check(frameCount === episode.trace.length, `the page has every cycle (${frameCount} frames, ${episode.trace.length} recorded)`);
 
@@ -198,9 +210,15 @@ async function main() {
   const played = await evaluate('jointlyViewer.frame');
   check(played > 0, `play advances the frames (${played} after 0.4 s)`);
 
+  const readyAt = await evaluate('jointlyViewer.readyAt');
+  check(await open(bothFile) !== null, 'the page of two episodes reports ready');
+  const frames = await evaluate('jointlyViewer.frameCount');
+  check(frames === Math.max(failedCycles, episode.trace.length), `its time line is the longer episode's (${frames} frames)`);
+  const both = pixels(await showFrame(last), isRobot).length;
+  check(both > 2000, `its first robot is drawn (${both} robot-coloured pixels)`);
+
   check(consoleErrors.length === 0, `no console error${consoleErrors.length ? ': ' + consoleErrors.join(' | ') : ''}`);
   check(foreignRequests.length === 0, `no request leaves the page${foreignRequests.length ? ': ' + foreignRequests.join(' ') : ''}`);
-  const readyAt = await evaluate('jointlyViewer.readyAt');
   console.log(`measured: page ${(fs.statSync(pageFile).size / 1e6).toFixed(2)} MB, ready ${loadMs.toFixed(0)} ms after ` +
               `navigating (${readyAt.toFixed(0)} ms by the page's clock)`);
 }
