@@ -1,7 +1,7 @@
 // `jointly view`: recorded episodes (reach --out) as one HTML page that plays them back in 3D,
 // several overlaid on one time line (the same task under different gains, say).
 //
-// The page is self-contained: the episode, the viewer script (runs/viewer/viewer.js) and the
+// The page is self-contained: the episodes, the viewer script (runs/viewer/viewer.js) and the
 // pinned three.js, inlined as data: URLs in an import map, so it opens offline. three.js is not
 // part of the source tree: scripts/setup fetches it into a cache, found at JOINTLY_THREE_DIR
 // (the environment, else the directory configured at build time).
@@ -120,21 +120,25 @@ Json read_frames(const Json& trace, const std::string& where, std::size_t body_c
   return {{"bodies", std::move(bodies)}, {"hand", std::move(hands)}, {"com", std::move(coms)}};
 }
 
-Json read_floor_points(const Json& points, const std::string& where) {
+Json floor_point(const Json& v, const std::string& where) {
+  if (!v.is_array() || v.size() != 2) throw InputError(where + ": expected [x, y], got " + shown(v));
+  return {rounded(number_within(v[0], where + "[0]", -kMaxLength, kMaxLength), kPositionsPerMetre),
+          rounded(number_within(v[1], where + "[1]", -kMaxLength, kMaxLength), kPositionsPerMetre)};
+}
+
+Json floor_polygon(const Json& points, const std::string& where) {
   Json out = Json::array();
-  for (std::size_t k = 0; k < array(points, where, "[x, y] vertices").size(); ++k) {
-    const std::string at = key_path(where, "[" + std::to_string(k) + "]");
-    const Json& v = points[k];
-    if (!v.is_array() || v.size() != 2) throw InputError(at + ": expected [x, y], got " + shown(v));
-    out.push_back({rounded(number_within(v[0], at + "[0]", -kMaxLength, kMaxLength), kPositionsPerMetre),
-                   rounded(number_within(v[1], at + "[1]", -kMaxLength, kMaxLength), kPositionsPerMetre)});
-  }
+  for (std::size_t k = 0; k < array(points, where, "[x, y] vertices").size(); ++k)
+    out.push_back(floor_point(points[k], key_path(where, "[" + std::to_string(k) + "]")));
   return out;
 }
 
-// The episode as the page reads it (viewer.js): the summary, the skeleton, the floor, the
-// frames and the series; the optional extras of a task (waypoints, active_waypoint, hand_speed)
-// when the episode has them. Keys the page does not draw are left out.
+// The episode as the page reads it (viewer.js): source, robot, outcome, cycles, period, target,
+// support_polygon and support_centre (when known), the skeleton's bodies and parents, frames
+// {bodies: per cycle x y z of every body in one list, hand, com} and series {key: one number
+// per cycle}, for every key that is a number in every cycle (gamma, target_distance, and
+// whatever the trace has besides, such as hand_speed or active_waypoint); waypoints when the
+// episode has a task. Keys the page does not draw are left out.
 Json view_data(const Json& episode, const std::string& file) {
   require_episode(episode, file);
   const Skeleton skeleton = read_skeleton(episode["skeleton"], key_path(file, "skeleton"));
@@ -145,12 +149,12 @@ Json view_data(const Json& episode, const std::string& file) {
                {"cycles", integer_within(required(episode, "cycles", file), key_path(file, "cycles"), 0, kMaxCycles)},
                {"period", number_within(required(episode, "period", file), key_path(file, "period"), 1e-9, 1000)},
                {"target", rounded_point(vec3(required(episode, "target", file), key_path(file, "target")))},
-               {"support_polygon", read_floor_points(required(episode, "support_polygon", file), key_path(file, "support_polygon"))},
+               {"support_polygon", floor_polygon(required(episode, "support_polygon", file), key_path(file, "support_polygon"))},
                {"bodies", skeleton.bodies},
                {"parents", skeleton.parents},
                {"series", Json::object()}};
   if (episode.contains("support_centre"))
-    view["support_centre"] = read_floor_points(Json::array({episode["support_centre"]}), key_path(file, "support_centre"))[0];
+    view["support_centre"] = floor_point(episode["support_centre"], key_path(file, "support_centre"));
   const std::string trace_at = key_path(file, "trace");
   view["frames"] = read_frames(array(episode["trace"], trace_at, "cycle records"), trace_at, skeleton.bodies.size(),
                                joint_count, view["series"]);
