@@ -4,6 +4,7 @@ add_library(jointly_core
   src/episode.cpp
   src/hold.cpp
   src/model.cpp
-  src/support.cpp)
+  src/support.cpp
+  src/task.cpp)
 jointly_public_library(jointly_core core ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(jointly_core PUBLIC Eigen3::Eigen)

@@ -31,7 +31,7 @@ Model pendulum() {
 // Feeds the recorder the states of a motion through the given joint angles.
 MotionMetrics measure(const Model& model, const std::vector<double>& angles) {
   const Controller c = make_controller(model, {0, Vec3(kLength, 0, 0)}, {}, {}, uniform_gains(model, 0, 0), kPeriod);
-  MetricsRecorder recorder(model, kPeriod);
+  MetricsRecorder recorder(model, kPeriod, point_task(Vec3::Zero()));
   for (double q : angles) {
     CycleState s = make_cycle_state(model, Eigen::VectorXd::Constant(1, q));
     sense(model, c, Vec3::Zero(), s);
@@ -89,7 +89,7 @@ TEST(Metrics, SmoothnessIsZeroForAStraightLineAtConstantSpeed) {
   m.bodies.push_back({1.0, Vec3::Zero()});
   finalize_model(m);
   const Controller c = make_controller(m, {0, Vec3::Zero()}, {}, {}, uniform_gains(m, 0, 0), kPeriod);
-  MetricsRecorder recorder(m, kPeriod);
+  MetricsRecorder recorder(m, kPeriod, point_task(Vec3::Zero()));
   for (double q : sweep(0, 0.1, 50)) {
     CycleState s = make_cycle_state(m, Eigen::VectorXd::Constant(1, q));
     sense(m, c, Vec3::Zero(), s);

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <limits>
+#include <stdexcept>
 
 namespace jointly {
 
@@ -17,10 +18,24 @@ std::string_view outcome_name(Outcome outcome) {
 
 namespace {
 
-CycleRecord record_of(const CycleState& s) {
+CycleRecord record_of(const CycleState& s, std::size_t waypoint) {
   const SharedState& sh = s.agents.shared;
   return {s.kinematics.q, sh.hand, sh.com, sh.balance ? sh.support.gamma : 1.0, sh.target_distance,
-          sh.com_distance, sh.support.edge_distance};
+          sh.com_distance, sh.support.edge_distance, static_cast<int>(waypoint)};
+}
+
+// beyond[k]: the length of the path from waypoint k through the later ones to the target.
+std::vector<double> lengths_beyond(const std::vector<Vec3>& waypoints) {
+  std::vector<double> beyond(waypoints.size(), 0.0);
+  for (std::size_t k = waypoints.size() - 1; k-- > 0;) beyond[k] = beyond[k + 1] + (waypoints[k + 1] - waypoints[k]).norm();
+  return beyond;
+}
+
+// The first waypoint from `active` on that the hand is not within the switching radius of; the
+// target is never passed this way (it waits for the episode's tolerance).
+std::size_t first_not_passed(const Task& task, std::size_t active, const Vec3& hand) {
+  while (active + 1 < task.waypoints.size() && (hand - task.waypoints[active]).norm() < task.switch_radius) ++active;
+  return active;
 }
 
 // The feet as sense() measured them.
@@ -34,24 +49,33 @@ void track_feet(const HoldsData& holds, Episode& e) {
 }  // namespace
 
 Episode run_episode(const Model& model, const Controller& controller, const Eigen::VectorXd& q0,
-                    const Vec3& target, const EpisodeOptions& options, const CycleObserver& observe) {
+                    const Task& task, const EpisodeOptions& options, const CycleObserver& observe) {
+  if (task.waypoints.empty()) throw std::invalid_argument("run_episode: the task has no waypoint");
+  const std::vector<double> beyond = lengths_beyond(task.waypoints);
+  const std::size_t last = task.waypoints.size() - 1;
+  std::size_t active = 0;
   Episode e;
   CycleState state = make_cycle_state(model, q0);
   const SharedState& shared = state.agents.shared;
   e.min_support_margin = std::numeric_limits<double>::infinity();
-  double distance_at_checkpoint = std::numeric_limits<double>::infinity();
+  double to_go_at_checkpoint = std::numeric_limits<double>::infinity();
   for (e.cycles = 0;; ++e.cycles) {
-    sense(model, controller, target, state);
+    sense(model, controller, task.waypoints[active], state);
+    if (const std::size_t next = first_not_passed(task, active, shared.hand); next != active) {
+      active = next;
+      sense(model, controller, task.waypoints[active], state);  // this cycle's step already heads for it
+    }
     if (observe) observe(state);
-    if (options.record) e.trace.push_back(record_of(state));
+    if (options.record) e.trace.push_back(record_of(state, active));
     track_feet(state.holds, e);
     if (shared.balance) e.min_support_margin = std::min(e.min_support_margin, shared.support.edge_distance);
-    e.final_distance = shared.target_distance;
+    const double to_go = shared.target_distance + beyond[active];
+    e.final_distance = to_go;
     if (shared.balance && shared.support.edge_distance < 0) {
       e.outcome = Outcome::fell;
       break;
     }
-    if (shared.target_distance < options.tolerance) {
+    if (active == last && shared.target_distance < options.tolerance) {
       e.outcome = Outcome::reached;
       break;
     }
@@ -60,17 +84,23 @@ Episode run_episode(const Model& model, const Controller& controller, const Eige
       break;
     }
     if (e.cycles % options.stall_cycles == 0) {
-      if (distance_at_checkpoint - shared.target_distance < options.stall_progress && e.cycles > 0) {
+      if (to_go_at_checkpoint - to_go < options.stall_progress && e.cycles > 0) {
         e.outcome = Outcome::stalled;
         break;
       }
-      distance_at_checkpoint = shared.target_distance;
+      to_go_at_checkpoint = to_go;
     }
     step(model, controller, state);
     e.vetoed_cycles += state.holds.vetoed;
   }
+  e.waypoints_passed = static_cast<int>(active) + (e.outcome == Outcome::reached);
   if (!shared.balance) e.min_support_margin = 0;
   return e;
+}
+
+Episode run_episode(const Model& model, const Controller& controller, const Eigen::VectorXd& q0,
+                    const Vec3& target, const EpisodeOptions& options, const CycleObserver& observe) {
+  return run_episode(model, controller, q0, point_task(target), options, observe);
 }
 
 }  // namespace jointly

@@ -129,13 +129,15 @@ Evaluation evaluation_from_json(const Json& j, const std::string& where) {
   e.reached = static_cast<int>(integer_within(required(j, "reached", where), key_path(where, "reached"), 0, e.episodes));
   const std::string metrics_where = key_path(where, "metrics");
   const Json& m = required(j, "metrics", where);
-  require_object(m, metrics_where, {"time_s", "distance_m", "energy_J", "smoothness"});
+  require_object(m, metrics_where, {"time_s", "distance_m", "energy_J", "smoothness", "max_path_deviation_m", "mean_path_deviation_m"});
   e.mean = {number(m, "time_s", metrics_where), number(m, "distance_m", metrics_where), number(m, "energy_J", metrics_where),
-            number(m, "smoothness", metrics_where)};
+            number(m, "smoothness", metrics_where), number(m, "max_path_deviation_m", metrics_where),
+            number(m, "mean_path_deviation_m", metrics_where)};
   const std::string kinds_where = key_path(where, "fitness_by_kind");
-  const Json& kinds = array(required(j, "fitness_by_kind", where), kinds_where, "3 numbers");
-  if (kinds.size() != 3) throw InputError(kinds_where + ": expected 3 numbers, got " + shown(kinds));
-  for (std::size_t k = 0; k < 3; ++k) e.fitness_by_kind[k] = finite_number(kinds[k], kinds_where + "[" + std::to_string(k) + "]");
+  const std::size_t n_kinds = e.fitness_by_kind.size();
+  const Json& kinds = array(required(j, "fitness_by_kind", where), kinds_where, std::to_string(n_kinds) + " numbers");
+  if (kinds.size() != n_kinds) throw InputError(kinds_where + ": expected " + std::to_string(n_kinds) + " numbers, got " + shown(kinds));
+  for (std::size_t k = 0; k < n_kinds; ++k) e.fitness_by_kind[k] = finite_number(kinds[k], kinds_where + "[" + std::to_string(k) + "]");
   return e;
 }
 

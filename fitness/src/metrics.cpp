@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace jointly {
 
@@ -19,9 +20,31 @@ double positive_work_to_change_velocity(double mass, const Vec3& v1, const Vec3&
   return mass * (a * (1 - s0) + 0.5 * b * (1 - s0 * s0));
 }
 
-MetricsRecorder::MetricsRecorder(const Model& model, double period)
+double segment_distance(const Vec3& p, const Vec3& a, const Vec3& b) {
+  const Vec3 ab = b - a;
+  const double length2 = ab.squaredNorm();
+  const double t = length2 > 0 ? std::clamp((p - a).dot(ab) / length2, 0.0, 1.0) : 0.0;
+  return (p - (a + t * ab)).norm();
+}
+
+PathDeviation::PathDeviation(const std::vector<Vec3>& waypoints) : path_(waypoints.size() + 1, Vec3::Zero()) {
+  std::copy(waypoints.begin(), waypoints.end(), path_.begin() + 1);
+}
+
+void PathDeviation::observe(const Vec3& hand) {
+  if (seen_ == 0) path_.front() = hand;
+  // The nearest of all segments, not the active one's: cutting a corner through the next segment
+  // is on the path.
+  double distance = std::numeric_limits<double>::infinity();
+  for (std::size_t k = 1; k < path_.size(); ++k) distance = std::min(distance, segment_distance(hand, path_[k - 1], path_[k]));
+  max_ = std::max(max_, distance);
+  sum_ += distance;
+  ++seen_;
+}
+
+MetricsRecorder::MetricsRecorder(const Model& model, double period, const Task& task)
     : model_(model), period_(period), torque_(Eigen::VectorXd::Zero(model.size())),
-      previous_coms_(model.size()), previous_velocities_(model.size(), Vec3::Zero()) {}
+      previous_coms_(model.size()), previous_velocities_(model.size(), Vec3::Zero()), deviation_(task.waypoints) {}
 
 void MetricsRecorder::observe(const CycleState& state) {
   const Data& d = state.kinematics;
@@ -47,6 +70,9 @@ void MetricsRecorder::observe(const CycleState& state) {
     const Vec3 jerk = (hands_[0] - 3 * hands_[1] + 3 * hands_[2] - hands_[3]) / std::pow(period_, 3);
     metrics_.smoothness += jerk.squaredNorm() * period_;
   }
+  deviation_.observe(hands_[0]);
+  metrics_.max_path_deviation = deviation_.max();
+  metrics_.mean_path_deviation = deviation_.mean();
   previous_q_ = d.q;
   previous_torque_ = torque_;
   ++cycles_seen_;

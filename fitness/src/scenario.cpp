@@ -1,21 +1,48 @@
 #include <jointly/fitness/scenario.hpp>
 
 #include <jointly/core/error.hpp>
+#include <jointly/fitness/task_file.hpp>
 
 namespace jointly {
+namespace {
+
+const Json& bounded_list(const Json& value, const std::string& where, std::string_view what) {
+  const Json& list = array(value, where, what);
+  if (list.size() > kMaxTargets)
+    throw InputError(where + ": at most " + std::to_string(kMaxTargets) + " targets and tasks, got " + std::to_string(list.size()));
+  return list;
+}
+
+void read_targets_and_tasks(const Json& json, const std::string& where, Scenario& s) {
+  const std::string targets_where = key_path(where, "targets"), tasks_where = key_path(where, "tasks");
+  if (!json.contains("tasks")) required(json, "targets", where);
+  const Json empty = Json::array();
+  const Json& targets = json.contains("targets") ? bounded_list(json["targets"], targets_where, "[x, y, z]") : empty;
+  const Json& tasks = json.contains("tasks") ? bounded_list(json["tasks"], tasks_where, "tasks") : empty;
+  if ((targets.empty() && tasks.empty()) || targets.size() + tasks.size() > kMaxTargets)
+    throw InputError((tasks.empty() ? targets_where : where) + ": expected 1 to " + std::to_string(kMaxTargets) + " targets and tasks, got " +
+                     std::to_string(targets.size() + tasks.size()));
+  for (std::size_t k = 0; k < targets.size(); ++k)
+    s.targets.push_back(vec3(targets[k], key_path(targets_where, "[" + std::to_string(k) + "]")));
+  std::size_t waypoints = 0;
+  for (std::size_t k = 0; k < tasks.size(); ++k) {
+    const std::string at = key_path(tasks_where, "[" + std::to_string(k) + "]");
+    s.tasks.push_back(read_task(tasks[k], at));
+    waypoints += s.tasks.back().waypoints.size();
+    if (waypoints > kMaxScenarioWaypoints)
+      throw InputError(at + ": more than " + std::to_string(kMaxScenarioWaypoints) + " waypoints in all tasks");
+  }
+}
+
+}  // namespace
 
 Scenario read_scenario(const Json& json, const std::string& where) {
-  require_object(json, where, {"name", "start_posture", "targets", "failure_sets", "max_cycles", "tolerance"});
+  require_object(json, where, {"name", "start_posture", "targets", "tasks", "failure_sets", "max_cycles", "tolerance"});
   Scenario s;
   s.source = where;
   if (json.contains("name")) s.name = text(json["name"], key_path(where, "name"));
   if (json.contains("start_posture")) s.start_posture = text(json["start_posture"], key_path(where, "start_posture"));
-  const std::string targets_where = key_path(where, "targets");
-  const Json& targets = array(required(json, "targets", where), targets_where, "[x, y, z]");
-  if (targets.empty() || targets.size() > kMaxTargets)
-    throw InputError(targets_where + ": expected 1 to " + std::to_string(kMaxTargets) + " targets, got " + std::to_string(targets.size()));
-  for (std::size_t k = 0; k < targets.size(); ++k)
-    s.targets.push_back(vec3(targets[k], key_path(targets_where, "[" + std::to_string(k) + "]")));
+  read_targets_and_tasks(json, where, s);
   if (json.contains("failure_sets")) {
     const std::string at = key_path(where, "failure_sets");
     const Json& sets = array(json["failure_sets"], at, "lists of joint names");
@@ -40,8 +67,13 @@ Scenario load_scenario(const std::string& path) { return read_scenario(read_json
 Json scenario_json(const Scenario& s) {
   Json targets = Json::array();
   for (const Vec3& t : s.targets) targets.push_back({t.x(), t.y(), t.z()});
-  Json j = {{"name", s.name}, {"targets", targets}, {"failure_sets", s.failure_sets},
-            {"max_cycles", s.episode.max_cycles}, {"tolerance", s.episode.tolerance}};
+  Json j = {{"name", s.name}, {"failure_sets", s.failure_sets}, {"max_cycles", s.episode.max_cycles},
+            {"tolerance", s.episode.tolerance}};
+  if (!s.targets.empty()) j["targets"] = targets;
+  if (!s.tasks.empty()) {
+    j["tasks"] = Json::array();
+    for (const Task& t : s.tasks) j["tasks"].push_back(task_json(t));
+  }
   if (!s.start_posture.empty()) j["start_posture"] = s.start_posture;
   return j;
 }
@@ -51,8 +83,10 @@ std::vector<EpisodeSpec> scenario_episodes(const Robot& robot, const Scenario& s
   for (std::size_t k = 0; k < scenario.failure_sets.size(); ++k)
     sets.push_back(joint_indices(robot, scenario.failure_sets[k], key_path(scenario.source, "failure_sets[" + std::to_string(k) + "]")));
   std::vector<EpisodeSpec> episodes;
-  for (const auto& failed : sets)
-    for (const Vec3& t : scenario.targets) episodes.push_back({t, failed});
+  for (const auto& failed : sets) {
+    for (const Vec3& t : scenario.targets) episodes.push_back({point_task(t), failed});
+    for (const Task& t : scenario.tasks) episodes.push_back({t, failed});
+  }
   return episodes;
 }
 

@@ -1,8 +1,11 @@
-// `jointly reach`: one episode from the start posture to a target.
+// `jointly reach`: one episode from the start posture to a target, or along a task's waypoints.
 #include "cli_common.hpp"
 
 #include <jointly/core/episode.hpp>
+#include <jointly/core/error.hpp>
+#include <jointly/fitness/metrics.hpp>
 #include <jointly/fitness/scenario.hpp>
+#include <jointly/fitness/task_file.hpp>
 #include <jointly/runs/commands.hpp>
 #include <jointly/runs/output.hpp>
 
@@ -16,6 +19,7 @@ namespace {
 struct ReachCommand {
   RobotOptions robot;
   std::vector<std::string> target;
+  std::string task_file;
   std::string alpha_file;
   std::vector<std::string> failed;
   std::string posture;
@@ -24,16 +28,26 @@ struct ReachCommand {
   bool json = false;
 };
 
-Json summary_json(const Robot& robot, const Vec3& target, const Episode& e) {
+Json summary_json(const Robot& robot, const Task& task, const Episode& e, const MotionMetrics& m) {
   return {{"robot", robot.model.name},
-          {"target", json_of(target)},
+          {"target", json_of(task.target())},
           {"outcome", outcome_name(e.outcome)},
           {"cycles", e.cycles},
           {"final_distance", e.final_distance},
           {"max_foot_slip", e.max_foot_slip},
           {"max_foot_tilt", e.max_foot_tilt},
           {"min_support_margin", e.min_support_margin},
-          {"vetoed_cycles", e.vetoed_cycles}};
+          {"vetoed_cycles", e.vetoed_cycles},
+          {"waypoints", task.waypoints.size()},
+          {"waypoints_passed", e.waypoints_passed},
+          {"max_path_deviation", m.max_path_deviation},
+          {"mean_path_deviation", m.mean_path_deviation}};
+}
+
+// --target X Y Z or --task FILE: exactly one.
+Task task_of(const ReachCommand& c) {
+  if (c.target.empty() == c.task_file.empty()) throw InputError("reach: give one of --target X Y Z and --task FILE");
+  return c.task_file.empty() ? point_task(parse_point(c.target, "--target")) : load_task(c.task_file);
 }
 
 // The skeleton for pictures: the root body, then each joint's body, with its parent's index.
@@ -64,13 +78,14 @@ Json trace_json(const Robot& robot, const Episode& e) {
                       {"target_distance", r.target_distance},
                       {"com_distance", r.com_distance},
                       {"support_margin", r.support_margin},
+                      {"waypoint", r.waypoint},
                       {"bodies", bodies}});
   }
   return {{"joints", joints}, {"skeleton", skeleton_json(model)}, {"trace", cycles}};
 }
 
 void run(ReachCommand c) {
-  const Vec3 target = parse_point(c.target, "--target");
+  const Task task = task_of(c);
   if (!c.out_file.empty()) check_writable_file(c.out_file);
   const Robot robot = load_robot(c.robot);
   const Gains gains = c.alpha_file.empty() ? robot.default_gains : read_gains(robot, c.alpha_file);
@@ -78,10 +93,12 @@ void run(ReachCommand c) {
   const Eigen::VectorXd& q0 = posture(robot, c.posture.empty() ? robot.start_posture : c.posture, "--posture");
   const Controller controller = stance_controller(robot, q0, gains, failed);
   c.episode.record = !c.out_file.empty();
-  const Episode e = run_episode(robot.model, controller, q0, target, c.episode);
-  Json summary = summary_json(robot, target, e);
+  MetricsRecorder recorder(robot.model, controller.period, task);
+  const Episode e = run_episode(robot.model, controller, q0, task, c.episode, [&recorder](const CycleState& s) { recorder.observe(s); });
+  Json summary = summary_json(robot, task, e, recorder.metrics());
   if (!c.out_file.empty()) {
     Json full = summary;
+    full["task"] = task_json(task);
     full["period"] = controller.period;
     full["support_polygon"] = Json::array();
     for (const Vec2& v : controller.support.vertices) full["support_polygon"].push_back({v.x(), v.y()});
@@ -98,6 +115,9 @@ void run(ReachCommand c) {
             << "final distance " << e.final_distance << " m, max foot slip " << e.max_foot_slip
             << " m, min support margin " << e.min_support_margin << " m\n"
             << "the held leg vetoed part of the step in " << e.vetoed_cycles << " cycles\n";
+  if (task.waypoints.size() > 1)
+    std::cout << "waypoints passed " << e.waypoints_passed << " of " << task.waypoints.size() << ", path deviation mean "
+              << recorder.metrics().mean_path_deviation << " m, max " << recorder.metrics().max_path_deviation << " m\n";
 }
 
 }  // namespace
@@ -106,7 +126,8 @@ void add_reach_command(CLI::App& app) {
   auto options = std::make_shared<ReachCommand>();
   CLI::App* cmd = app.add_subcommand("reach", "Run one episode: the agents move the hand to a target");
   add_robot_options(*cmd, options->robot);
-  cmd->add_option("--target", options->target, "target X Y Z in the world frame (m)")->required()->expected(3);
+  CLI::Option* target = cmd->add_option("--target", options->target, "target X Y Z in the world frame (m)")->expected(3);
+  cmd->add_option("--task", options->task_file, "task file (JSON: waypoints or a curve, switch_radius, speed)")->excludes(target);
   cmd->add_option("--alpha", options->alpha_file, "gains file {\"gains\": {joint: {alpha_target, alpha_com}}}");
   cmd->add_option("--fail", options->failed, "failed agents (joint names, comma separated)")->delimiter(',');
   cmd->add_option("--posture", options->posture, "start posture (default: the profile's)");

@@ -18,6 +18,8 @@ void check_evaluation(const jointly::Evaluation& e, const std::string& what) {
   require_finite(e.mean.distance, what + " distance");
   require_finite(e.mean.energy, what + " energy");
   require_finite(e.mean.smoothness, what + " smoothness");
+  require_finite(e.mean.max_path_deviation, what + " max_path_deviation");
+  require_finite(e.mean.mean_path_deviation, what + " mean_path_deviation");
   for (double f : e.fitness_by_kind) require_finite(f, what + " fitness_by_kind");
 }
 

@@ -1,8 +1,9 @@
-// The episode runner: cycle from a start posture until the hand is at the target, the robot
-// falls, the agents stall, or the cycle limit is hit.
+// The episode runner: cycle from a start posture until the hand has passed the task's waypoints
+// and is at its target, the robot falls, the agents stall, or the cycle limit is hit.
 #pragma once
 
 #include <jointly/core/controller.hpp>
+#include <jointly/core/task.hpp>
 
 #include <Eigen/Core>
 #include <functional>
@@ -18,7 +19,7 @@ std::string_view outcome_name(Outcome outcome);
 struct EpisodeOptions {
   int max_cycles = 4000;
   double tolerance = 0.01;       // m: reached when eps_target is below it
-  int stall_cycles = 200;        // stalled when eps_target improved by less than
+  int stall_cycles = 200;        // stalled when the distance still to go improved by less than
   double stall_progress = 1e-3;  // this many metres over the last stall_cycles cycles
   bool record = false;           // keep the per-cycle trace
 };
@@ -32,12 +33,17 @@ struct CycleRecord {
   double target_distance = 0;
   double com_distance = 0;
   double support_margin = 0;  // D1
+  int waypoint = 0;           // the active waypoint: the task's first not yet passed
 };
 
 struct Episode {
   Outcome outcome = Outcome::cycle_limit;
   int cycles = 0;                 // steps taken
-  double final_distance = 0;      // m
+  // m, the distance still to go at the end: from the hand to the active waypoint, then along the
+  // remaining waypoints to the target (for a point target, the distance to it). It never grows
+  // when a waypoint is passed (triangle inequality), so the stall detector watches it too.
+  double final_distance = 0;
+  int waypoints_passed = 0;       // the last one counts when the target is reached
   double max_foot_slip = 0;       // m, largest distance of a held foot from where it stood
   double max_foot_tilt = 0;       // rad, the same for its orientation
   double min_support_margin = 0;  // m, smallest D1 seen (0 without a support polygon)
@@ -49,6 +55,12 @@ struct Episode {
 // more for the final state: what measures a motion (fitness/metrics.hpp) looks at.
 using CycleObserver = std::function<void(const CycleState&)>;
 
+// The agents are attracted by the task's first waypoint not yet passed, the one CycleState's
+// shared target holds; the observer sees the state once the cycle's switch is made.
+Episode run_episode(const Model& model, const Controller& controller, const Eigen::VectorXd& q0,
+                    const Task& task, const EpisodeOptions& options = {},
+                    const CycleObserver& observe = nullptr);
+// The point target: run_episode(point_task(target)).
 Episode run_episode(const Model& model, const Controller& controller, const Eigen::VectorXd& q0,
                     const Vec3& target, const EpisodeOptions& options = {},
                     const CycleObserver& observe = nullptr);

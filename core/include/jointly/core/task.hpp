@@ -7,6 +7,7 @@
 #include <jointly/core/frame.hpp>
 #include <jointly/core/speed.hpp>
 
+#include <cstddef>
 #include <vector>
 
 namespace jointly {
@@ -20,6 +21,28 @@ struct Task {
 };
 
 // The one-waypoint task: what a point target always was.
-inline Task point_task(const Vec3& target) { return Task{{target}}; }
+inline Task point_task(const Vec3& target) {
+  Task task;
+  task.waypoints = {target};
+  return task;
+}
+
+// Curves sampled into waypoints, as the paper's figure 5 (left) sampled its trajectory. A curve of
+// length L is cut into n = ceil(L / spacing) pieces of equal length L / n <= spacing, so it gives
+// n + 1 points from its start to its end, both included (n = 0 for L = 0: the one start point).
+std::size_t sample_count(double length, double spacing);
+
+// Length of the polyline through `points` in order (0 for fewer than two).
+double polyline_length(const std::vector<Vec3>& points);
+
+// The polyline through `points` (at least one) sampled at equal arc length.
+std::vector<Vec3> sample_polyline(const std::vector<Vec3>& points, double spacing);
+
+// The circle of `radius` about `centre` in the plane normal to `normal` (not zero), sampled at
+// equal angles: it starts at its top (the point furthest along world z; for a horizontal circle,
+// the point furthest along world x), turns counter-clockwise seen from the tip of the normal (the
+// right-hand rule about it) and closes on its start. Facing the robot (normal along x) it starts
+// at the top and goes towards -y, the right arm's side.
+std::vector<Vec3> sample_circle(const Vec3& centre, const Vec3& normal, double radius, double spacing);
 
 }  // namespace jointly

@@ -1,7 +1,7 @@
 // Fitness of a set of gains on a scenario (lower is better).
 //
-// Each episode scores its metric (time in s, hand distance in m or energy in J) when the hand
-// reached the target, capped at kReachedCap; an episode that did not reach (fell, stalled, hit
+// Each episode scores its metric (time in s, hand distance in m, energy in J or deviation, the
+// mean path deviation in m) when the hand reached the target, capped at kReachedCap; an episode that did not reach (fell, stalled, hit
 // the cycle limit) scores kMissPenalty + kMissPerMetre x its final distance in m. The fitness is
 // the mean score over the scenario's episodes, so with up to 1000 episodes any candidate that
 // reaches everywhere beats any candidate that misses once; among those that miss, fewer misses
@@ -18,7 +18,9 @@
 
 namespace jointly {
 
-enum class FitnessKind { time, distance, energy };
+enum class FitnessKind { time, distance, energy, deviation };
+inline constexpr std::array kFitnessKinds = {FitnessKind::time, FitnessKind::distance, FitnessKind::energy,
+                                             FitnessKind::deviation};
 
 inline constexpr double kReachedCap = 1e5;
 inline constexpr double kMissPenalty = 1e8;
@@ -42,7 +44,7 @@ struct Evaluation {
   int episodes = 0;
   int reached = 0;
   MotionMetrics mean;  // every metric, averaged over all episodes
-  std::array<double, 3> fitness_by_kind{};  // the mean score under time, distance and energy
+  std::array<double, kFitnessKinds.size()> fitness_by_kind{};  // the mean score under each kind
 };
 
 // Runs the scenario's episodes for given gains. Thread-safe: evaluate() only reads the evaluator.
@@ -70,7 +72,7 @@ class Evaluator {
 };
 
 Json metrics_json(const MotionMetrics& m);
-// {"time": f, "distance": f, "energy": f}: the fitness under each kind.
+// {"time": f, "distance": f, "energy": f, "deviation": f}: the fitness under each kind.
 Json fitness_by_kind_json(const Evaluation& e);
 
 }  // namespace jointly

@@ -9,9 +9,14 @@
 //                    (1/2 m v^2 from rest; 1/2 m v^2 again for a reversal v -> -v; nothing for
 //                    slowing down). Motors do not recover what they give back: nothing is credited.
 //   smoothness  m^2/s^5  integrated squared hand jerk, sum |d^3 hand / dt^3|^2 dt (lower is smoother)
+//   max_path_deviation, mean_path_deviation  m  the largest and the mean over the observed states
+//               of the hand's distance from the desired path: the polyline from where the hand
+//               starts through the task's waypoints in order (for a point target, the straight
+//               line to it). What following a trajectory (paper, section 5.2) is judged on.
 #pragma once
 
 #include <jointly/core/episode.hpp>
+#include <jointly/core/task.hpp>
 
 #include <vector>
 
@@ -22,14 +27,34 @@ struct MotionMetrics {
   double distance = 0;
   double energy = 0;
   double smoothness = 0;
+  double max_path_deviation = 0;
+  double mean_path_deviation = 0;
 };
 
 inline constexpr double kGravity = 9.81;  // m/s^2, along -z of the world frame
 
-// Accumulates the metrics from the states an episode hands its observer.
+// The hand's distance from the desired path, observed state by state; the first hand position
+// observed is where the path starts.
+class PathDeviation {
+ public:
+  explicit PathDeviation(const std::vector<Vec3>& waypoints);
+  void observe(const Vec3& hand);
+  double max() const { return max_; }
+  double mean() const { return seen_ > 0 ? sum_ / seen_ : 0.0; }
+
+ private:
+  std::vector<Vec3> path_;  // the start, then the waypoints
+  double max_ = 0, sum_ = 0;
+  int seen_ = 0;
+};
+
+// Distance from p to the segment [a, b].
+double segment_distance(const Vec3& p, const Vec3& a, const Vec3& b);
+
+// Accumulates the metrics from the states an episode of `task` hands its observer.
 class MetricsRecorder {
  public:
-  MetricsRecorder(const Model& model, double period);
+  MetricsRecorder(const Model& model, double period, const Task& task);
   void observe(const CycleState& state);
   const MotionMetrics& metrics() const { return metrics_; }
 
@@ -40,6 +65,7 @@ class MetricsRecorder {
   MotionMetrics metrics_;
   Eigen::VectorXd previous_q_, previous_torque_, torque_;
   std::vector<Vec3> previous_coms_, previous_velocities_;
+  PathDeviation deviation_;
   Vec3 hands_[4];  // the last four hand positions, newest first
 };
 

@@ -1,14 +1,18 @@
 // Scenarios: the episodes a set of gains is judged on.
 //
 // JSON: {"name": text, "start_posture": name (default: the robot's), "targets": [[x, y, z], ...],
-//        "failure_sets": [["JOINT", ...], ...], "max_cycles": N, "tolerance": m}
-// Every target is run once with every agent working, and once more per failure set.
-// Ranges: 1 to 10000 targets, each coordinate within +-1000 m (kMaxLength); at most 1000 failure
-// sets; max_cycles 1 to 1000000; tolerance 1e-9 to 1000 m.
+//        "tasks": [task, ...], "failure_sets": [["JOINT", ...], ...], "max_cycles": N, "tolerance": m}
+// A task is what fitness/task_file.hpp reads (waypoints or a curve, a switching radius, a speed
+// profile); a target is the one-waypoint task. Every target and task is run once with every
+// agent working, and once more per failure set.
+// Ranges: 1 to 10000 targets and tasks together, each coordinate within +-1000 m (kMaxLength),
+// at most 1000000 waypoints in all tasks; at most 1000 failure sets; max_cycles 1 to 1000000;
+// tolerance 1e-9 to 1000 m.
 // The same ranges hold for reach's --target, --max-cycles and --tolerance.
 #pragma once
 
 #include <jointly/core/episode.hpp>
+#include <jointly/core/task.hpp>
 #include <jointly/robots/json_input.hpp>
 #include <jointly/robots/robot.hpp>
 
@@ -17,7 +21,8 @@
 
 namespace jointly {
 
-constexpr std::size_t kMaxTargets = 10000;
+constexpr std::size_t kMaxTargets = 10000;  // targets and tasks together
+constexpr std::size_t kMaxScenarioWaypoints = 1000000;
 constexpr std::size_t kMaxFailureSets = 1000;
 constexpr long long kMaxCycles = 1000000;
 constexpr double kMinTolerance = 1e-9;  // m
@@ -27,6 +32,7 @@ struct Scenario {
   std::string source = "scenario";  // where it was read from, for messages
   std::string start_posture;  // empty: the robot's
   std::vector<Vec3> targets;
+  std::vector<Task> tasks;
   std::vector<std::vector<std::string>> failure_sets;
   EpisodeOptions episode;
 };
@@ -35,13 +41,14 @@ Scenario read_scenario(const Json& json, const std::string& where);
 Scenario load_scenario(const std::string& path);
 Json scenario_json(const Scenario& scenario);
 
-// One episode of a scenario: a target and the agents that are failed in it.
+// One episode of a scenario: a task (a target is a point task) and the agents that are failed in it.
 struct EpisodeSpec {
-  Vec3 target;
+  Task task;
   std::vector<int> failed;
 };
 
-// The episodes of a scenario on a robot; unknown joints in failure sets are an InputError.
+// The episodes of a scenario on a robot, per failure set (none first) its targets then its tasks;
+// unknown joints in failure sets are an InputError.
 std::vector<EpisodeSpec> scenario_episodes(const Robot& robot, const Scenario& scenario);
 
 }  // namespace jointly

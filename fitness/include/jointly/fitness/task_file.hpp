@@ -1,0 +1,35 @@
+// Tasks in JSON: an element of a scenario's "tasks", or the file `jointly reach --task` reads.
+//
+//   {"waypoints": [[x, y, z], ...],                       the waypoints in order, the last the target
+//    "curve": {"polyline": [[x, y, z], ...], "spacing": m}                      or, instead, a curve
+//    "curve": {"circle": {"centre": [x, y, z], "normal": [x, y, z], "radius": m}, "spacing": m},
+//    "switch_radius": m,                                                        default 0.02
+//    "speed": {"shape": "constant", "speed": m/s, "mode": "central" | "distributed"}
+//             {"shape": "minimum_jerk", "duration": s, "mode": ...}   or {"shape": "none"}}
+//
+// Exactly one of waypoints and curve; curves are sampled as core/task.hpp says. Ranges: 1 to
+// kMaxTaskWaypoints waypoints or polyline points, and as many samples at most; coordinates within
+// +-1000 m (kMaxLength); switch_radius, spacing and radius 1e-9 to 1000 m; a normal at least
+// 1e-9 long; speed 1e-9 to 1000 m/s; duration 1e-9 to 1e6 s; mode default central.
+#pragma once
+
+#include <jointly/core/task.hpp>
+#include <jointly/robots/json_input.hpp>
+
+#include <cstddef>
+#include <string>
+
+namespace jointly {
+
+constexpr std::size_t kMaxTaskWaypoints = 10000;
+constexpr double kMinTaskLength = 1e-9;    // m: switch radius, spacing, radius, normal
+constexpr double kMinTaskSpeed = 1e-9;     // m/s
+constexpr double kMinTaskDuration = 1e-9;  // s
+constexpr double kMaxTaskDuration = 1e6;   // s
+
+Task read_task(const Json& json, const std::string& where);
+Task load_task(const std::string& path);
+// The task with its waypoints as sampled: reads back to the same task.
+Json task_json(const Task& task);
+
+}  // namespace jointly
