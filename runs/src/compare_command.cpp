@@ -49,12 +49,14 @@ Json row_json(const Row& r) {
 std::string csv(const std::vector<Row>& rows) {
   std::ostringstream s;
   s.precision(10);
-  s << "name,episodes,reached,fitness_time,fitness_distance,fitness_energy,time_s,distance_m,energy_J,smoothness\n";
+  s << "name,episodes,reached,fitness_time,fitness_distance,fitness_energy,time_s,distance_m,energy_J,smoothness,"
+       "fitness_deviation,max_path_deviation_m,mean_path_deviation_m\n";
   for (const Row& r : rows) {
     const Evaluation& e = r.evaluation;
     s << r.name << ',' << e.episodes << ',' << e.reached << ',' << e.fitness_by_kind[0] << ',' << e.fitness_by_kind[1] << ','
       << e.fitness_by_kind[2] << ',' << e.mean.time << ',' << e.mean.distance << ',' << e.mean.energy << ','
-      << e.mean.smoothness << '\n';
+      << e.mean.smoothness << ',' << e.fitness_by_kind[static_cast<int>(FitnessKind::deviation)] << ',' << e.mean.max_path_deviation << ','
+      << e.mean.mean_path_deviation << '\n';
   }
   return s.str();
 }
@@ -63,7 +65,8 @@ void print_table(const std::string& scenario, const std::vector<Row>& rows) {
   std::cout << "scenario " << scenario << " (fitness: lower is better; a miss costs " << kMissPenalty << ")\n";
   std::cout << std::left << std::setw(28) << "gains" << std::right << std::setw(9) << "reached" << std::setw(12)
             << "f_time" << std::setw(12) << "f_dist" << std::setw(12) << "f_energy" << std::setw(9) << "time s"
-            << std::setw(9) << "dist m" << std::setw(10) << "energy J" << std::setw(12) << "jerk^2" << "\n";
+            << std::setw(9) << "dist m" << std::setw(10) << "energy J" << std::setw(12) << "jerk^2" << std::setw(10)
+            << "dev mm" << "\n";
   for (const Row& r : rows) {
     const Evaluation& e = r.evaluation;
     std::cout << std::left << std::setw(28) << r.name << std::right << std::setw(6) << e.reached << "/" << std::setw(2)
@@ -71,7 +74,8 @@ void print_table(const std::string& scenario, const std::vector<Row>& rows) {
               << std::setw(12) << e.fitness_by_kind[1] << std::setw(12) << e.fitness_by_kind[2] << std::fixed
               << std::setprecision(2) << std::setw(9) << e.mean.time << std::setw(9) << e.mean.distance
               << std::setw(10) << e.mean.energy << std::scientific << std::setprecision(2) << std::setw(12)
-              << e.mean.smoothness << std::defaultfloat << "\n";
+              << e.mean.smoothness << std::fixed << std::setprecision(1) << std::setw(10)
+              << 1000 * e.mean.mean_path_deviation << std::defaultfloat << "\n";
   }
 }
 
