@@ -3,6 +3,8 @@
 // with the left foot held on every cycle.
 #include <jointly/core/episode.hpp>
 #include <jointly/core/task.hpp>
+#include <jointly/fitness/fitness.hpp>
+#include <jointly/runs/run_config.hpp>
 
 #include "support/hrp2_episodes.hpp"
 
@@ -78,6 +80,24 @@ INSTANTIATE_TEST_SUITE_P(Workspace, Hrp2Trajectory, ::testing::ValuesIn(trajecto
 TEST(Hrp2Trajectory, AtLeastTenTrajectoriesOfSeveralWaypoints) {
   EXPECT_GE(trajectories().size(), 10u);
   for (const Trajectory& t : trajectories()) EXPECT_GE(t.task.waypoints.size(), 3u) << t.name;
+}
+
+// The trajectory preset trains on tasks that its held-out scenario does not share, and the default
+// gains follow every one of both to its end, so the deviation fitness starts from a reached score.
+TEST(Hrp2Trajectory, ThePresetsScenariosAreTrajectoriesTheDefaultsFollow) {
+  const RunConfig config = read_run_config(JOINTLY_CONFIGS "/trajectory.json");
+  EXPECT_EQ(config.fitness, FitnessKind::deviation);
+  const Scenario heldout = load_scenario(JOINTLY_CONFIGS "/scenarios/hrp2_trajectory_heldout.json");
+  for (const Scenario* s : {&config.scenario, &heldout}) {
+    EXPECT_TRUE(s->targets.empty()) << s->name;
+    ASSERT_GE(s->tasks.size(), 5u) << s->name;
+    for (const Task& t : s->tasks) EXPECT_GT(t.waypoints.size(), 10u) << s->name;
+    const Evaluation e = Evaluator(hrp2().robot, *s, FitnessKind::deviation).evaluate(hrp2().robot.default_gains);
+    EXPECT_EQ(e.reached, e.episodes) << s->name;
+    EXPECT_LT(e.fitness, 0.05) << s->name;  // a mean deviation in m
+  }
+  for (const Task& trained : config.scenario.tasks)
+    for (const Task& judged : heldout.tasks) EXPECT_NE(trained.waypoints, judged.waypoints);
 }
 
 }  // namespace
