@@ -1,5 +1,5 @@
 // The input contract, as a property over mutated files. For every input kind (URDF, profile,
-// gains, run config, scenario, checkpoint) a valid file is mutated many times (truncation, byte
+// gains, run config, scenario, task, checkpoint) a valid file is mutated many times (truncation, byte
 // flips, deleted and duplicated elements, wrong types, huge and non-finite numbers), each mutant is
 // given to the CLI, and every run must end in one of two ways: exit 2 with exactly one line on
 // stderr that names the file, nothing on stdout and no output file; or exit 0 with outputs whose
@@ -241,6 +241,15 @@ TEST_F(InputMutation, Scenario) {
   check_contract("m.json", [&] { return mutator.json_mutant(scenario); },
                  "compare default --threads 1 --scenario " + (dir / "m.json").string() + " --out " + table.string(),
                  {table, dir / "table.csv"}, false);
+}
+
+TEST_F(InputMutation, Task) {
+  const json task = json::parse(R"({"curve": {"circle": {"centre": [0.3, -0.2, 0.9], "normal": [1, 0, 0], "radius": 0.1},
+    "spacing": 0.03}, "switch_radius": 0.02, "speed": {"shape": "constant", "speed": 0.1, "mode": "central"}})");
+  const fs::path episode = dir / "episode.json";
+  check_contract("m.json", [&] { return mutator.json_mutant(task); },
+                 "reach --task " + (dir / "m.json").string() + " --max-cycles 20 --json --out " + episode.string(),
+                 {episode}, true);
 }
 
 TEST_F(InputMutation, RunConfig) {

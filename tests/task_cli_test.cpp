@@ -1,6 +1,7 @@
 // Tasks as a user gives them: `jointly reach --task FILE`, tasks in scenario files, the deviation
 // fitness in an evolution run, and every bad task named in one line with exit status 2 and no
 // output file.
+#include <jointly/core/error.hpp>
 #include <jointly/fitness/scenario.hpp>
 #include <jointly/fitness/task_file.hpp>
 
@@ -110,6 +111,14 @@ TEST_F(TaskCli, SpeedProfilesAreReadIntoTheTask) {
   const Task again = read_task(task_json(constant), "record");
   EXPECT_EQ(again.waypoints, constant.waypoints);
   EXPECT_EQ(task_json(again), task_json(constant));
+}
+
+TEST_F(TaskCli, ACurveSamplesAtMostTheWaypointLimit) {
+  auto line = [](double spacing) {
+    return nlohmann::json{{"curve", {{"polyline", {{0, 0, 0}, {1, 0, 0}}}, {"spacing", spacing}}}};
+  };
+  EXPECT_EQ(read_task(line(1.0002e-4), "t").waypoints.size(), kMaxTaskWaypoints);  // 9999 pieces
+  EXPECT_THROW(read_task(line(1e-4), "t"), InputError);                            // 10000 pieces
 }
 
 TEST_F(TaskCli, ScenariosMixTargetsAndTasksAndReadBack) {

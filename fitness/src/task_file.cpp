@@ -22,7 +22,7 @@ double length(const Json& object, std::string_view key, const std::string& where
 
 // Refuses, before sampling, a curve that would give more than kMaxTaskWaypoints samples.
 void check_samples(double curve_length, double spacing, const std::string& where) {
-  if (curve_length / spacing >= static_cast<double>(kMaxTaskWaypoints))
+  if (!(curve_length / spacing <= static_cast<double>(kMaxTaskWaypoints - 1)))  // sample_count() = ceil(ratio) + 1
     throw InputError(key_path(where, "spacing") + ": " + number_text(spacing) + " m would sample more than " +
                      std::to_string(kMaxTaskWaypoints) + " waypoints");
 }
