@@ -101,6 +101,51 @@ TEST(Metrics, SmoothnessIsZeroForAStraightLineAtConstantSpeed) {
   EXPECT_NEAR(recorder.metrics().energy, 0.5 * std::pow(0.1 / 50 / kPeriod, 2), 1e-12);
 }
 
+// Three hinges on the root body, each with a unit mass: their steps are set one by one.
+Model three_hinges() {
+  Model m;
+  m.name = "three hinges";
+  for (const char* name : {"a", "b", "c"}) {
+    JointModel j;
+    j.name = name;
+    j.axis = Vec3::UnitY();
+    j.lower = -3;
+    j.upper = 3;
+    m.joints.push_back(j);
+    m.bodies.push_back({1.0, Vec3(kLength, 0, 0)});
+  }
+  finalize_model(m);
+  return m;
+}
+
+TEST(Metrics, ChatterCountsReversalsOfSignificantSteps) {
+  const Model model = three_hinges();
+  // Per cycle steps, hand-counted. Joint a: +, +, - (a reversal), then a step below the 1e-4
+  // threshold the other way (not a step: neither counted nor remembered), -, no reversal since the
+  // last significant step was -, + (the second reversal), then still. Joint b alternates on
+  // every cycle with steps just above the threshold: 7 reversals in 8 steps. Joint c does not move.
+  const std::vector<double> a = {1e-3, 1e-3, -1e-3, 9e-5, -1e-3, 1e-3, 0, 0};
+  const std::vector<double> b = {2e-4, -2e-4, 2e-4, -2e-4, 2e-4, -2e-4, 2e-4, -2e-4};
+  const Controller c = make_controller(model, {0, Vec3(kLength, 0, 0)}, {}, {}, uniform_gains(model, 0, 0), kPeriod);
+  MetricsRecorder recorder(model, kPeriod);
+  Eigen::VectorXd q = Eigen::VectorXd::Constant(3, 0.1);
+  for (std::size_t k = 0; k <= a.size(); ++k) {
+    if (k > 0) q += Eigen::Vector3d(a[k - 1], b[k - 1], 0);
+    CycleState s = make_cycle_state(model, q);
+    sense(model, c, Vec3::Zero(), s);
+    recorder.observe(s);
+  }
+  const double seconds = a.size() * kPeriod;
+  EXPECT_NEAR(recorder.metrics().chatter_worst_joint, 7 / seconds, 1e-9);  // joint b: 175 per second
+  EXPECT_NEAR(recorder.metrics().chatter, (2 + 7 + 0) / 3.0 / seconds, 1e-9);
+}
+
+TEST(Metrics, AMonotoneMotionHasNoChatter) {
+  const MotionMetrics m = measure(pendulum(), sweep(0, 1.0, 400));
+  EXPECT_EQ(m.chatter, 0.0);
+  EXPECT_EQ(m.chatter_worst_joint, 0.0);
+}
+
 TEST(Metrics, PositiveWorkOfAVelocityChange) {
   const Vec3 v(0.3, -0.4, 0);  // 0.5 m/s
   EXPECT_NEAR(positive_work_to_change_velocity(2, Vec3::Zero(), v), 0.25, 1e-15);  // 1/2 m v^2
@@ -110,15 +155,16 @@ TEST(Metrics, PositiveWorkOfAVelocityChange) {
 }
 
 TEST(Fitness, AMissAlwaysScoresWorseThanAnyReach) {
-  EpisodeResult reached{Outcome::reached, 0.005, {20.0, 50.0, 9e4, 0}};
-  EpisodeResult missed{Outcome::stalled, 0.011, {0.1, 0.1, 0.1, 0}};
-  for (FitnessKind k : {FitnessKind::time, FitnessKind::distance, FitnessKind::energy}) {
+  EpisodeResult reached{Outcome::reached, 0.005, {20.0, 50.0, 9e4, 0, 3.0, 7.0}};
+  EpisodeResult missed{Outcome::stalled, 0.011, {0.1, 0.1, 0.1, 0, 0.1, 0.1}};
+  for (FitnessKind k : kFitnessKinds) {
     // Even a mean over 1000 episodes with a single miss is worse than the worst possible reach.
     EXPECT_GT(episode_score(missed, k) / 1000, kReachedCap);
     EXPECT_LE(episode_score(reached, k), kReachedCap);
   }
   EXPECT_EQ(episode_score(reached, FitnessKind::time), 20.0);
   EXPECT_EQ(episode_score(reached, FitnessKind::distance), 50.0);
+  EXPECT_EQ(episode_score(reached, FitnessKind::chatter), 3.0);
   // Closer misses are better.
   EpisodeResult closer = missed;
   closer.final_distance = 0.02;

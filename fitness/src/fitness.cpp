@@ -10,7 +10,8 @@ FitnessKind fitness_kind(const std::string& name, const std::string& where) {
   if (name == "time") return FitnessKind::time;
   if (name == "distance") return FitnessKind::distance;
   if (name == "energy") return FitnessKind::energy;
-  throw InputError(where + ": unknown fitness '" + name + "' (time, distance or energy)");
+  if (name == "chatter") return FitnessKind::chatter;
+  throw InputError(where + ": unknown fitness '" + name + "' (time, distance, energy or chatter)");
 }
 
 std::string_view fitness_name(FitnessKind kind) {
@@ -18,6 +19,7 @@ std::string_view fitness_name(FitnessKind kind) {
     case FitnessKind::time: return "time";
     case FitnessKind::distance: return "distance";
     case FitnessKind::energy: return "energy";
+    case FitnessKind::chatter: return "chatter";
   }
   return "unknown";
 }
@@ -27,6 +29,7 @@ double metric_of(const MotionMetrics& m, FitnessKind kind) {
     case FitnessKind::time: return m.time;
     case FitnessKind::distance: return m.distance;
     case FitnessKind::energy: return m.energy;
+    case FitnessKind::chatter: return m.chatter;
   }
   return 0;
 }
@@ -55,36 +58,55 @@ Evaluation Evaluator::evaluate(const Gains& gains) const {
   return aggregate(results);
 }
 
+namespace {
+
+// Applies `f(field of a, field of b)` to every metric, in the order of MotionMetrics.
+template <class F>
+void for_each_metric(MotionMetrics& a, const MotionMetrics& b, F f) {
+  f(a.time, b.time);
+  f(a.distance, b.distance);
+  f(a.energy, b.energy);
+  f(a.smoothness, b.smoothness);
+  f(a.chatter, b.chatter);
+  f(a.chatter_worst_joint, b.chatter_worst_joint);
+}
+
+}  // namespace
+
 Evaluation Evaluator::aggregate(const std::vector<EpisodeResult>& results) const {
   Evaluation ev;
   for (const EpisodeResult& r : results) {
     const double score = episode_score(r, kind_);
     ev.fitness += score;
     ev.worst = std::max(ev.worst, score);
-    for (FitnessKind k : {FitnessKind::time, FitnessKind::distance, FitnessKind::energy})
-      ev.fitness_by_kind[static_cast<int>(k)] += episode_score(r, k);
+    for (std::size_t k = 0; k < kFitnessKinds.size(); ++k) ev.fitness_by_kind[k] += episode_score(r, kFitnessKinds[k]);
     ev.reached += r.outcome == Outcome::reached;
-    ev.mean.time += r.metrics.time;
-    ev.mean.distance += r.metrics.distance;
-    ev.mean.energy += r.metrics.energy;
-    ev.mean.smoothness += r.metrics.smoothness;
+    for_each_metric(ev.mean, r.metrics, [](double& sum, double v) { sum += v; });
+    for_each_metric(ev.largest, r.metrics, [](double& most, double v) { most = std::max(most, v); });
   }
   ev.episodes = static_cast<int>(results.size());
   const double n = std::max(1, ev.episodes);
   ev.fitness /= n;
   for (double& f : ev.fitness_by_kind) f /= n;
-  ev.mean = {ev.mean.time / n, ev.mean.distance / n, ev.mean.energy / n, ev.mean.smoothness / n};
+  for_each_metric(ev.mean, ev.mean, [n](double& sum, double) { sum /= n; });
   return ev;
 }
 
 Json metrics_json(const MotionMetrics& m) {
-  return {{"time_s", m.time}, {"distance_m", m.distance}, {"energy_J", m.energy}, {"smoothness", m.smoothness}};
+  return {{"time_s", m.time},         {"distance_m", m.distance}, {"energy_J", m.energy},
+          {"smoothness", m.smoothness}, {"chatter", m.chatter},     {"chatter_worst_joint", m.chatter_worst_joint}};
+}
+
+MotionMetrics metrics_from_json(const Json& j, const std::string& where) {
+  require_object(j, where, {"time_s", "distance_m", "energy_J", "smoothness", "chatter", "chatter_worst_joint"});
+  auto number = [&](const char* key) { return finite_number(required(j, key, where), key_path(where, key)); };
+  return {number("time_s"), number("distance_m"), number("energy_J"), number("smoothness"), number("chatter"),
+          number("chatter_worst_joint")};
 }
 
 Json fitness_by_kind_json(const Evaluation& e) {
   Json j = Json::object();
-  for (FitnessKind k : {FitnessKind::time, FitnessKind::distance, FitnessKind::energy})
-    j[std::string(fitness_name(k))] = e.fitness_by_kind[static_cast<int>(k)];
+  for (std::size_t k = 0; k < kFitnessKinds.size(); ++k) j[std::string(fitness_name(kFitnessKinds[k]))] = e.fitness_by_kind[k];
   return j;
 }
 

@@ -21,7 +21,20 @@ double positive_work_to_change_velocity(double mass, const Vec3& v1, const Vec3&
 
 MetricsRecorder::MetricsRecorder(const Model& model, double period)
     : model_(model), period_(period), torque_(Eigen::VectorXd::Zero(model.size())),
-      previous_coms_(model.size()), previous_velocities_(model.size(), Vec3::Zero()) {}
+      previous_coms_(model.size()), previous_velocities_(model.size(), Vec3::Zero()),
+      last_significant_step_(Eigen::VectorXd::Zero(model.size())), reversals_(Eigen::VectorXd::Zero(model.size())) {}
+
+void MetricsRecorder::count_reversals(const Eigen::VectorXd& q) {
+  if (model_.size() == 0) return;
+  for (int i = 0; i < model_.size(); ++i) {
+    const double dq = q[i] - previous_q_[i];
+    if (std::abs(dq) <= kChatterStep) continue;
+    if (dq * last_significant_step_[i] < 0) ++reversals_[i];
+    last_significant_step_[i] = dq;
+  }
+  metrics_.chatter = reversals_.mean() / metrics_.time;
+  metrics_.chatter_worst_joint = reversals_.maxCoeff() / metrics_.time;
+}
 
 void MetricsRecorder::observe(const CycleState& state) {
   const Data& d = state.kinematics;
@@ -42,6 +55,7 @@ void MetricsRecorder::observe(const CycleState& state) {
     for (int i = 0; i < model_.size(); ++i)
       metrics_.energy += std::abs(0.5 * (torque_[i] + previous_torque_[i]) * (d.q[i] - previous_q_[i]));
     metrics_.energy += kinetic_work;
+    count_reversals(d.q);
   }
   if (cycles_seen_ >= 3) {
     const Vec3 jerk = (hands_[0] - 3 * hands_[1] + 3 * hands_[2] - hands_[3]) / std::pow(period_, 3);

@@ -43,18 +43,23 @@ Json row_json(const Row& r) {
           {"episodes", e.episodes},
           {"reached", e.reached},
           {"fitness", fitness_by_kind_json(e)},
-          {"metrics", metrics_json(e.mean)}};
+          {"metrics", metrics_json(e.mean)},
+          {"largest_metrics", metrics_json(e.largest)}};
 }
 
 std::string csv(const std::vector<Row>& rows) {
   std::ostringstream s;
   s.precision(10);
-  s << "name,episodes,reached,fitness_time,fitness_distance,fitness_energy,time_s,distance_m,energy_J,smoothness\n";
+  s << "name,episodes,reached";
+  for (FitnessKind k : kFitnessKinds) s << ",fitness_" << fitness_name(k);
+  s << ",time_s,distance_m,energy_J,smoothness,chatter,chatter_worst_joint,largest_chatter,largest_chatter_worst_joint\n";
   for (const Row& r : rows) {
     const Evaluation& e = r.evaluation;
-    s << r.name << ',' << e.episodes << ',' << e.reached << ',' << e.fitness_by_kind[0] << ',' << e.fitness_by_kind[1] << ','
-      << e.fitness_by_kind[2] << ',' << e.mean.time << ',' << e.mean.distance << ',' << e.mean.energy << ','
-      << e.mean.smoothness << '\n';
+    s << r.name << ',' << e.episodes << ',' << e.reached;
+    for (double f : e.fitness_by_kind) s << ',' << f;
+    s << ',' << e.mean.time << ',' << e.mean.distance << ',' << e.mean.energy << ',' << e.mean.smoothness << ','
+      << e.mean.chatter << ',' << e.mean.chatter_worst_joint << ',' << e.largest.chatter << ','
+      << e.largest.chatter_worst_joint << '\n';
   }
   return s.str();
 }
@@ -63,7 +68,8 @@ void print_table(const std::string& scenario, const std::vector<Row>& rows) {
   std::cout << "scenario " << scenario << " (fitness: lower is better; a miss costs " << kMissPenalty << ")\n";
   std::cout << std::left << std::setw(28) << "gains" << std::right << std::setw(9) << "reached" << std::setw(12)
             << "f_time" << std::setw(12) << "f_dist" << std::setw(12) << "f_energy" << std::setw(9) << "time s"
-            << std::setw(9) << "dist m" << std::setw(10) << "energy J" << std::setw(12) << "jerk^2" << "\n";
+            << std::setw(9) << "dist m" << std::setw(10) << "energy J" << std::setw(12) << "jerk^2" << std::setw(10)
+            << "chatter" << std::setw(12) << "worst jt" << "\n";  // mean chatter; the worst joint of the worst episode
   for (const Row& r : rows) {
     const Evaluation& e = r.evaluation;
     std::cout << std::left << std::setw(28) << r.name << std::right << std::setw(6) << e.reached << "/" << std::setw(2)
@@ -71,7 +77,8 @@ void print_table(const std::string& scenario, const std::vector<Row>& rows) {
               << std::setw(12) << e.fitness_by_kind[1] << std::setw(12) << e.fitness_by_kind[2] << std::fixed
               << std::setprecision(2) << std::setw(9) << e.mean.time << std::setw(9) << e.mean.distance
               << std::setw(10) << e.mean.energy << std::scientific << std::setprecision(2) << std::setw(12)
-              << e.mean.smoothness << std::defaultfloat << "\n";
+              << e.mean.smoothness << std::fixed << std::setprecision(2) << std::setw(10) << e.mean.chatter
+              << std::setw(12) << e.largest.chatter_worst_joint << std::defaultfloat << "\n";
   }
 }
 

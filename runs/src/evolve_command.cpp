@@ -48,11 +48,13 @@ std::string fitness_detail(const GenerationRecord& r, double evals_per_second) {
 std::string history_csv(const std::vector<GenerationRecord>& history) {
   std::ostringstream s;
   s.precision(17);
-  s << "generation,evaluations,best_fitness,mean_fitness,reached,episodes,time_s,distance_m,energy_J,smoothness\n";
+  s << "generation,evaluations,best_fitness,mean_fitness,reached,episodes,time_s,distance_m,energy_J,smoothness,chatter,"
+       "chatter_worst_joint\n";
   for (const GenerationRecord& r : history) {
     const MotionMetrics& m = r.champion.mean;
     s << r.generation << ',' << r.evaluations << ',' << r.best << ',' << r.mean << ',' << r.champion.reached << ','
-      << r.champion.episodes << ',' << m.time << ',' << m.distance << ',' << m.energy << ',' << m.smoothness << '\n';
+      << r.champion.episodes << ',' << m.time << ',' << m.distance << ',' << m.energy << ',' << m.smoothness << ','
+      << m.chatter << ',' << m.chatter_worst_joint << '\n';
   }
   return s.str();
 }
@@ -63,6 +65,7 @@ Json alpha_json(const Robot& robot, const RunConfig& c, const GainProblem& probl
           {"fitness", {{"name", fitness_name(c.fitness)}, {"value", e.fitness}, {"worst", e.worst},
                        {"episodes", e.episodes}, {"reached", e.reached}}},
           {"metrics", metrics_json(e.mean)},
+          {"largest_metrics", metrics_json(e.largest)},
           {"fitness_by_kind", fitness_by_kind_json(e)},
           {"seed", c.seed},
           {"config", result_config(c)},

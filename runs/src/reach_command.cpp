@@ -2,6 +2,7 @@
 #include "cli_common.hpp"
 
 #include <jointly/core/episode.hpp>
+#include <jointly/fitness/metrics.hpp>
 #include <jointly/fitness/scenario.hpp>
 #include <jointly/runs/commands.hpp>
 #include <jointly/runs/output.hpp>
@@ -24,7 +25,7 @@ struct ReachCommand {
   bool json = false;
 };
 
-Json summary_json(const Robot& robot, const Vec3& target, const Episode& e) {
+Json summary_json(const Robot& robot, const Vec3& target, const Episode& e, const MotionMetrics& m) {
   return {{"robot", robot.model.name},
           {"target", json_of(target)},
           {"outcome", outcome_name(e.outcome)},
@@ -33,7 +34,9 @@ Json summary_json(const Robot& robot, const Vec3& target, const Episode& e) {
           {"max_foot_slip", e.max_foot_slip},
           {"max_foot_tilt", e.max_foot_tilt},
           {"min_support_margin", e.min_support_margin},
-          {"vetoed_cycles", e.vetoed_cycles}};
+          {"vetoed_cycles", e.vetoed_cycles},
+          {"chatter", m.chatter},
+          {"chatter_worst_joint", m.chatter_worst_joint}};
 }
 
 // The skeleton for pictures: the root body, then each joint's body, with its parent's index.
@@ -78,8 +81,11 @@ void run(ReachCommand c) {
   const Eigen::VectorXd& q0 = posture(robot, c.posture.empty() ? robot.start_posture : c.posture, "--posture");
   const Controller controller = stance_controller(robot, q0, gains, failed);
   c.episode.record = !c.out_file.empty();
-  const Episode e = run_episode(robot.model, controller, q0, target, c.episode);
-  Json summary = summary_json(robot, target, e);
+  MetricsRecorder recorder(robot.model, controller.period);
+  const Episode e = run_episode(robot.model, controller, q0, target, c.episode,
+                                [&recorder](const CycleState& s) { recorder.observe(s); });
+  const MotionMetrics& m = recorder.metrics();
+  Json summary = summary_json(robot, target, e, m);
   if (!c.out_file.empty()) {
     Json full = summary;
     full["period"] = controller.period;
@@ -96,7 +102,8 @@ void run(ReachCommand c) {
             << e.cycles * controller.period << " s)\n"
             << "final distance " << e.final_distance << " m, max foot slip " << e.max_foot_slip
             << " m, min support margin " << e.min_support_margin << " m\n"
-            << "the held leg vetoed part of the step in " << e.vetoed_cycles << " cycles\n";
+            << "the held leg vetoed part of the step in " << e.vetoed_cycles << " cycles\n"
+            << "chatter " << m.chatter << " reversals/s per joint, worst joint " << m.chatter_worst_joint << "/s\n";
 }
 
 }  // namespace

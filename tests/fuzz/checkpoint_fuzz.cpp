@@ -18,6 +18,10 @@ void check_evaluation(const jointly::Evaluation& e, const std::string& what) {
   require_finite(e.mean.distance, what + " distance");
   require_finite(e.mean.energy, what + " energy");
   require_finite(e.mean.smoothness, what + " smoothness");
+  require_finite(e.mean.chatter, what + " chatter");
+  require_finite(e.mean.chatter_worst_joint, what + " chatter_worst_joint");
+  require_finite(e.largest.chatter, what + " largest chatter");
+  require_finite(e.largest.chatter_worst_joint, what + " largest chatter_worst_joint");
   for (double f : e.fitness_by_kind) require_finite(f, what + " fitness_by_kind");
 }
 

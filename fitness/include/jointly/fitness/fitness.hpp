@@ -1,6 +1,7 @@
 // Fitness of a set of gains on a scenario (lower is better).
 //
-// Each episode scores its metric (time in s, hand distance in m or energy in J) when the hand
+// Each episode scores its metric (time in s, hand distance in m, energy in J or chatter in joint
+// reversals per second) when the hand
 // reached the target, capped at kReachedCap; an episode that did not reach (fell, stalled, hit
 // the cycle limit) scores kMissPenalty + kMissPerMetre x its final distance in m. The fitness is
 // the mean score over the scenario's episodes, so with up to 1000 episodes any candidate that
@@ -18,7 +19,9 @@
 
 namespace jointly {
 
-enum class FitnessKind { time, distance, energy };
+enum class FitnessKind { time, distance, energy, chatter };
+inline constexpr std::array<FitnessKind, 4> kFitnessKinds{FitnessKind::time, FitnessKind::distance, FitnessKind::energy,
+                                                          FitnessKind::chatter};
 
 inline constexpr double kReachedCap = 1e5;
 inline constexpr double kMissPenalty = 1e8;
@@ -41,8 +44,9 @@ struct Evaluation {
   double worst = 0;    // largest episode score under it
   int episodes = 0;
   int reached = 0;
-  MotionMetrics mean;  // every metric, averaged over all episodes
-  std::array<double, 3> fitness_by_kind{};  // the mean score under time, distance and energy
+  MotionMetrics mean;     // every metric, averaged over all episodes
+  MotionMetrics largest;  // every metric's largest value over the episodes
+  std::array<double, kFitnessKinds.size()> fitness_by_kind{};  // the mean score under each kind, in kFitnessKinds' order
 };
 
 // Runs the scenario's episodes for given gains. Thread-safe: evaluate() only reads the evaluator.
@@ -70,7 +74,9 @@ class Evaluator {
 };
 
 Json metrics_json(const MotionMetrics& m);
-// {"time": f, "distance": f, "energy": f}: the fitness under each kind.
+// The inverse of metrics_json; every number finite, `where` names the object.
+MotionMetrics metrics_from_json(const Json& j, const std::string& where);
+// {"time": f, "distance": f, "energy": f, "chatter": f}: the fitness under each kind.
 Json fitness_by_kind_json(const Evaluation& e);
 
 }  // namespace jointly

@@ -9,6 +9,12 @@
 //                    (1/2 m v^2 from rest; 1/2 m v^2 again for a reversal v -> -v; nothing for
 //                    slowing down). Motors do not recover what they give back: nothing is credited.
 //   smoothness  m^2/s^5  integrated squared hand jerk, sum |d^3 hand / dt^3|^2 dt (lower is smoother)
+//   chatter     1/s  joint reversals per second, averaged over the joints: a step of joint i is
+//                    significant when |dq_i| > kChatterStep, and it is a reversal when its sign is
+//                    opposite to that of joint i's last significant step (steps at or below the
+//                    threshold neither count nor reset it, so +, 0, 0, - is one reversal and
+//                    +, -, + two). Each joint's count is divided by the episode's time.
+//   chatter_worst_joint  1/s  the same for the joint that reverses most
 #pragma once
 
 #include <jointly/core/episode.hpp>
@@ -22,7 +28,11 @@ struct MotionMetrics {
   double distance = 0;
   double energy = 0;
   double smoothness = 0;
+  double chatter = 0;
+  double chatter_worst_joint = 0;
 };
+
+inline constexpr double kChatterStep = 1e-4;  // rad (or m) per cycle: smaller steps are not chatter
 
 inline constexpr double kGravity = 9.81;  // m/s^2, along -z of the world frame
 
@@ -34,6 +44,8 @@ class MetricsRecorder {
   const MotionMetrics& metrics() const { return metrics_; }
 
  private:
+  void count_reversals(const Eigen::VectorXd& q);  // needs metrics_.time > 0, previous_q_
+
   const Model& model_;
   double period_;
   int cycles_seen_ = 0;
@@ -41,6 +53,8 @@ class MetricsRecorder {
   Eigen::VectorXd previous_q_, previous_torque_, torque_;
   std::vector<Vec3> previous_coms_, previous_velocities_;
   Vec3 hands_[4];  // the last four hand positions, newest first
+  Eigen::VectorXd last_significant_step_;  // per joint, 0 before the first
+  Eigen::VectorXd reversals_;
 };
 
 // The positive work a constant force does to take a body of `mass` from velocity v1 to v2.
