@@ -101,11 +101,11 @@ TEST(Metrics, SmoothnessIsZeroForAStraightLineAtConstantSpeed) {
   EXPECT_NEAR(recorder.metrics().energy, 0.5 * std::pow(0.1 / 50 / kPeriod, 2), 1e-12);
 }
 
-// Three hinges on the root body, each with a unit mass: their steps are set one by one.
-Model three_hinges() {
+// Four hinges on the root body, each with a unit mass: their steps are set one by one.
+Model four_hinges() {
   Model m;
   m.name = "three hinges";
-  for (const char* name : {"a", "b", "c"}) {
+  for (const char* name : {"a", "b", "c", "d"}) {
     JointModel j;
     j.name = name;
     j.axis = Vec3::UnitY();
@@ -119,25 +119,28 @@ Model three_hinges() {
 }
 
 TEST(Metrics, ChatterCountsReversalsOfSignificantSteps) {
-  const Model model = three_hinges();
+  const Model model = four_hinges();
   // Per cycle steps, hand-counted. Joint a: +, +, - (a reversal), then a step below the 1e-4
   // threshold the other way (not a step: neither counted nor remembered), -, no reversal since the
   // last significant step was -, + (the second reversal), then still. Joint b alternates on
-  // every cycle with steps just above the threshold: 7 reversals in 8 steps. Joint c does not move.
+  // every cycle with steps just above the threshold: 7 reversals in 8 steps. Joint c turns twice
+  // through near rest (steps below the threshold between): 2 reversals. Joint d does not move.
   const std::vector<double> a = {1e-3, 1e-3, -1e-3, 9e-5, -1e-3, 1e-3, 0, 0};
   const std::vector<double> b = {2e-4, -2e-4, 2e-4, -2e-4, 2e-4, -2e-4, 2e-4, -2e-4};
-  const Controller c = make_controller(model, {0, Vec3(kLength, 0, 0)}, {}, {}, uniform_gains(model, 0, 0), kPeriod);
+  const std::vector<double> c = {3e-3, 2e-3, 1e-3, -5e-5, -1e-3, -2e-3, 5e-5, 2e-3};
+  const Controller controller =
+      make_controller(model, {0, Vec3(kLength, 0, 0)}, {}, {}, uniform_gains(model, 0, 0), kPeriod);
   MetricsRecorder recorder(model, kPeriod);
-  Eigen::VectorXd q = Eigen::VectorXd::Constant(3, 0.1);
+  Eigen::VectorXd q = Eigen::VectorXd::Constant(4, 0.1);
   for (std::size_t k = 0; k <= a.size(); ++k) {
-    if (k > 0) q += Eigen::Vector3d(a[k - 1], b[k - 1], 0);
+    if (k > 0) q += Eigen::Vector4d(a[k - 1], b[k - 1], c[k - 1], 0);
     CycleState s = make_cycle_state(model, q);
-    sense(model, c, Vec3::Zero(), s);
+    sense(model, controller, Vec3::Zero(), s);
     recorder.observe(s);
   }
   const double seconds = a.size() * kPeriod;
   EXPECT_NEAR(recorder.metrics().chatter_worst_joint, 7 / seconds, 1e-9);  // joint b: 175 per second
-  EXPECT_NEAR(recorder.metrics().chatter, (2 + 7 + 0) / 3.0 / seconds, 1e-9);
+  EXPECT_NEAR(recorder.metrics().chatter, (2 + 7 + 2 + 0) / 4.0 / seconds, 1e-9);
 }
 
 TEST(Metrics, AMonotoneMotionHasNoChatter) {

@@ -35,6 +35,7 @@ AgentData make_agent_data(const Model& model) {
   a.grad_target = Eigen::VectorXd::Zero(n);
   a.grad_com = Eigen::VectorXd::Zero(n);
   a.step = Eigen::VectorXd::Zero(n);
+  a.step_scale = Eigen::VectorXd::Ones(n);
   return a;
 }
 

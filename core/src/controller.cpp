@@ -51,6 +51,20 @@ double target_share(const SupportGeometry& g) {
   return g.edge_distance >= g.centre_distance ? 1.0 : g.edge_distance / g.centre_distance;
 }
 
+// Each agent damps its own step when it turns back (Rprop's rule, on the agent's own history
+// only): a step against the one it took last cycle halves its scale, every other step lets the
+// scale grow back by kRegrowth up to 1. The paper's fixed gain is kept wherever the agent goes one
+// way. Where the gain is too large for the curvature it meets (a locked shoulder leaves the hand
+// to the legs and the chest, whose long levers move it by centimetres per cycle), eq. 4 overshoots
+// the target every cycle and the joints reverse at their speed limit: with RARM_JOINT1 locked,
+// towards (0.26, -0.60, 1.33), eight joints reversed 80 times a second and the episode took 48 kJ.
+// Halving at each turn ends such an oscillation within a few cycles (there: 178 J).
+double damped_step(double wanted, double last_step, double& scale) {
+  constexpr double kTurnDamping = 0.5, kRegrowth = 1.2;
+  scale = wanted * last_step < 0 ? scale * kTurnDamping : std::min(1.0, scale * kRegrowth);
+  return scale * wanted;
+}
+
 }  // namespace
 
 void step(const Model& model, const Controller& controller, CycleState& state) {
@@ -58,10 +72,11 @@ void step(const Model& model, const Controller& controller, CycleState& state) {
   const double gamma = a.shared.balance ? target_share(a.shared.support) : 1.0;
   for (int i = 0; i < model.size(); ++i) {
     const bool free = !controller.locked[i] && !controller.holds.held[i];
-    a.step[i] = free ? agent_step(model.joints[i], state.kinematics.q[i], gamma,
-                                  controller.gains.alpha_target[i], controller.gains.alpha_com[i],
-                                  a.grad_target[i], a.grad_com[i], controller.period)
-                     : 0.0;
+    const double wanted = free ? agent_step(model.joints[i], state.kinematics.q[i], gamma,
+                                            controller.gains.alpha_target[i], controller.gains.alpha_com[i],
+                                            a.grad_target[i], a.grad_com[i], controller.period)
+                               : 0.0;
+    a.step[i] = damped_step(wanted, a.step[i], a.step_scale[i]);
   }
   step_holding_feet(model, controller.holds, controller.locked, controller.period, state.kinematics, state.holds, a.step);
 }

@@ -331,6 +331,45 @@ HoldResult try_steps(const Model& model, const Holds& holds, const std::vector<c
   return all;
 }
 
+// Where the first order let a leg joint reach its limit, the second order takes it past, and the
+// exact closure fails. The same step of the carriers and the legs, halved up to kShortenings times,
+// keeps its direction and usually fits; the other joints keep theirs. Going straight to the carriers one at a time (below) reshaped the step, the next
+// cycle's whole step fitted again, and the leg joints at their limits went back and forth every
+// other cycle: 33 reversals in 3.3 s of LLEG_JOINT1 on the floor target, up to 145 per second on
+// a joint elsewhere (README: Smooth motion).
+bool shortened_step_follows(const Model& model, const Holds& holds, const std::vector<char>& locked, double period,
+                            Data& data, HoldsData& hd, Eigen::VectorXd& step) {
+  constexpr int kShortenings = 3;
+  hd.wanted = step;
+  double share = 1;
+  for (int k = 0; k < kShortenings; ++k) {
+    share *= 0.5;
+    for (int i = 0; i < model.size(); ++i)
+      step[i] = holds.carries_hips[i] || holds.held[i] ? share * hd.wanted[i] : hd.wanted[i];
+    if (try_steps(model, holds, locked, period, data, hd, step).ok()) return true;
+  }
+  step = hd.wanted;
+  return false;
+}
+
+// Not even a short step follows: the hip carriers take their steps one at a time, each kept only
+// if the legs can follow it together with those kept before; the legs start their closure from
+// where they stand.
+void carriers_one_at_a_time(const Model& model, const Holds& holds, const std::vector<char>& locked, double period,
+                            Data& data, HoldsData& hd, Eigen::VectorXd& step) {
+  for (int i = 0; i < model.size(); ++i)
+    if (holds.held[i]) step[i] = 0;
+  hd.wanted = step;
+  for (int i = 0; i < model.size(); ++i)
+    if (holds.carries_hips[i]) step[i] = 0;
+  for (int i = 0; i < model.size(); ++i) {
+    if (!holds.carries_hips[i] || hd.wanted[i] == 0) continue;
+    step[i] = hd.wanted[i];
+    if (!try_steps(model, holds, locked, period, data, hd, step).ok()) step[i] = 0;
+  }
+  try_steps(model, holds, locked, period, data, hd, step);
+}
+
 }  // namespace
 
 void step_holding_feet(const Model& model, const Holds& holds, const std::vector<char>& locked, double period,
@@ -339,21 +378,9 @@ void step_holding_feet(const Model& model, const Holds& holds, const std::vector
   hd.vetoed = false;
   for (const HoldModel& foot : holds.feet) hd.vetoed = fit_hip_step(model, data, foot, locked, period, step) || hd.vetoed;
   if (!try_steps(model, holds, locked, period, data, hd, step).ok()) {
-    // The first order was not enough: the hip carriers take their steps one at a time, each kept
-    // only if the legs can follow it together with those kept before; the legs start their
-    // closure from where they stand.
     hd.vetoed = true;
-    for (int i = 0; i < model.size(); ++i)
-      if (holds.held[i]) step[i] = 0;
-    hd.wanted = step;
-    for (int i = 0; i < model.size(); ++i)
-      if (holds.carries_hips[i]) step[i] = 0;
-    for (int i = 0; i < model.size(); ++i) {
-      if (!holds.carries_hips[i] || hd.wanted[i] == 0) continue;
-      step[i] = hd.wanted[i];
-      if (!try_steps(model, holds, locked, period, data, hd, step).ok()) step[i] = 0;
-    }
-    try_steps(model, holds, locked, period, data, hd, step);
+    if (!shortened_step_follows(model, holds, locked, period, data, hd, step))
+      carriers_one_at_a_time(model, holds, locked, period, data, hd, step);
   }
   step = data.q - hd.q_before;
 }

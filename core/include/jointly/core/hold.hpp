@@ -102,9 +102,11 @@ HoldResult restore_hold(const Model& model, Data& data, const HoldModel& hold, c
 // The holds' part of a cycle: moves every joint by `step` (the agents' steps, zero for the legs
 // and the locked joints) from the configuration in `data`, and lets every held leg follow. Each leg
 // first vetoes what it cannot follow (fit_hip_step); if the exact closure still fails, the hip
-// carriers take their steps one at a time, each kept only if the legs follow it together with
-// those kept before. The other joints move on in every case. `step` ends as what every joint
-// actually did, the legs' closure included; the frames are left current.
+// carriers' and the legs' step is halved up to three times (its second order took a leg joint past
+// a limit that its first order reached); if that fails too, the hip carriers take their steps one
+// at a time, each kept only if the legs follow it together with those kept before. The other
+// joints move on in every case. `step` ends as what every joint actually did, the legs' closure
+// included; the frames are left current.
 void step_holding_feet(const Model& model, const Holds& holds, const std::vector<char>& locked, double period,
                        Data& data, HoldsData& hd, Eigen::VectorXd& step);
 

@@ -11,9 +11,11 @@
 //   smoothness  m^2/s^5  integrated squared hand jerk, sum |d^3 hand / dt^3|^2 dt (lower is smoother)
 //   chatter     1/s  joint reversals per second, averaged over the joints: a step of joint i is
 //                    significant when |dq_i| > kChatterStep, and it is a reversal when its sign is
-//                    opposite to that of joint i's last significant step (steps at or below the
-//                    threshold neither count nor reset it, so +, 0, 0, - is one reversal and
-//                    +, -, + two). Each joint's count is divided by the episode's time.
+//                    opposite to that of joint i's last significant step. Smaller steps neither
+//                    count nor reset it, so +, 0, 0, - is one reversal and +, -, + two: a joint
+//                    cannot hide a back and forth behind a cycle at rest. A joint that turns once,
+//                    smoothly, counts once too, and in a 0.1 s episode that alone reads as 10 per
+//                    second. Each joint's count is divided by the episode's time.
 //   chatter_worst_joint  1/s  the same for the joint that reverses most
 #pragma once
 
