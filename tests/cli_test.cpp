@@ -8,6 +8,10 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
 namespace jointly {
 namespace {
 
@@ -67,6 +71,21 @@ TEST_F(Cli, ReachWritesTheEpisode) {
   EXPECT_EQ(first[0], last[0]);
   EXPECT_NEAR(first[0][1].get<double>(), -0.095, 1e-12);
   EXPECT_NEAR(first[0][2].get<double>(), 0.105, 1e-12);
+  // The summary's chatter, recounted from the recorded postures: per joint, the steps above 1e-4
+  // rad whose sign is opposite to the joint's last such step.
+  std::vector<double> last_step(30, 0.0);
+  std::vector<int> reversals(30, 0);
+  for (std::size_t k = 1; k < episode["trace"].size(); ++k)
+    for (std::size_t i = 0; i < 30; ++i) {
+      const double dq = episode["trace"][k]["q"][i].get<double>() - episode["trace"][k - 1]["q"][i].get<double>();
+      if (std::abs(dq) <= 1e-4) continue;
+      reversals[i] += dq * last_step[i] < 0;
+      last_step[i] = dq;
+    }
+  const double seconds = summary["cycles"].get<double>() * episode["period"].get<double>();
+  EXPECT_NEAR(summary["chatter"].get<double>(), std::accumulate(reversals.begin(), reversals.end(), 0) / 30.0 / seconds, 1e-9);
+  EXPECT_NEAR(summary["chatter_worst_joint"].get<double>(), *std::max_element(reversals.begin(), reversals.end()) / seconds, 1e-9);
+  EXPECT_GT(summary["chatter"].get<double>(), 0.0);  // the floor target turns some joints
 }
 
 TEST_F(Cli, ReachUsesAGainsFile) {

@@ -73,6 +73,31 @@ TEST_F(Evolve, AlphaJsonRecordsTheRunAndDrivesReach) {
   EXPECT_TRUE(fs::exists(dir / "cmp.csv"));
 }
 
+TEST_F(Evolve, ChatterAsTheFitness) {
+  // The smoke preset's scenario with the chatter metric as the fitness: the default gains are in
+  // the first population, so the champion chatters at most as much as they do.
+  const std::string scenario = R"({"targets": [[0.25, -0.15, 0.05], [0.3, -0.3, 0.8]], "max_cycles": 2000})";
+  const std::string config = file("chatter.json", R"({"robot": "hrp2", "scenario": )" + scenario + R"(,
+    "fitness": "chatter", "optimizer": {"name": "ga"}, "population": 8, "generations": 4, "seed": 1})");
+  const auto alpha = nlohmann::json::parse(evolve(config, "chatter"));
+  EXPECT_EQ(alpha["fitness"]["name"], "chatter");
+  ASSERT_EQ(alpha["fitness"]["reached"], 2);
+  // Every episode reached, so the fitness is the mean chatter itself.
+  EXPECT_EQ(alpha["fitness"]["value"].get<double>(), alpha["metrics"]["chatter"].get<double>());
+  const CliResult compared = run("compare default --scenario " + file("s.json", scenario) + " --out " + (dir / "cmp").string());
+  ASSERT_EQ(compared.status, 0) << compared.err;
+  const auto table = nlohmann::json::parse(slurp(dir / "cmp.json"));
+  const double defaults = table["rows"][0]["metrics"]["chatter"].get<double>();
+  EXPECT_EQ(table["rows"][0]["fitness"]["chatter"].get<double>(), defaults);
+  EXPECT_LE(alpha["fitness"]["value"].get<double>(), defaults);
+  EXPECT_GT(defaults, 0.0);  // there was something to improve
+  std::istringstream csv(slurp(dir / "cmp.csv"));
+  std::string header;
+  std::getline(csv, header);
+  EXPECT_NE(header.find("fitness_chatter"), std::string::npos) << header;
+  EXPECT_NE(header.find("largest_chatter_worst_joint"), std::string::npos) << header;
+}
+
 TEST_F(Evolve, NloptWithAPolishGetsTheGasBudget) {
   const std::string config = file("nlopt.json", R"({
     "robot": "hrp2", "scenario": {"targets": [[0.3, -0.3, 0.8]]}, "fitness": "time",

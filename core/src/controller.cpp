@@ -33,12 +33,11 @@ void sense(const Model& model, const Controller& controller, const Vec3& target,
 
 namespace {
 
-// Eq. 4 for one agent, within its speed and position limits.
-double agent_step(const JointModel& joint, double q, double gamma, double alpha_target, double alpha_com,
-                  double grad_target, double grad_com, double period) {
-  const double wanted = -gamma * alpha_target * grad_target - (1 - gamma) * alpha_com * grad_com;
+// Eq. 4 for one agent, within its speed and position limits, with the target's part scaled by the
+// agent's own damping.
+double agent_step(const JointModel& joint, double q, double target_part, double com_part, double period) {
   const double reach = joint.max_speed * period;
-  return std::clamp(q + std::clamp(wanted, -reach, reach), joint.lower, joint.upper) - q;
+  return std::clamp(q + std::clamp(target_part + com_part, -reach, reach), joint.lower, joint.upper) - q;
 }
 
 // The target's share of the step. Eq. 4's gamma = D1 / (D1 + D2) gives the COM objective half
@@ -51,18 +50,21 @@ double target_share(const SupportGeometry& g) {
   return g.edge_distance >= g.centre_distance ? 1.0 : g.edge_distance / g.centre_distance;
 }
 
-// Each agent damps its own step when it turns back (Rprop's rule, on the agent's own history
-// only): a step against the one it took last cycle halves its scale, every other step lets the
-// scale grow back by kRegrowth up to 1. The paper's fixed gain is kept wherever the agent goes one
-// way. Where the gain is too large for the curvature it meets (a locked shoulder leaves the hand
-// to the legs and the chest, whose long levers move it by centimetres per cycle), eq. 4 overshoots
-// the target every cycle and the joints reverse at their speed limit: with RARM_JOINT1 locked,
-// towards (0.26, -0.60, 1.33), eight joints reversed 80 times a second and the episode took 48 kJ.
-// Halving at each turn ends such an oscillation within a few cycles (there: 178 J).
-double damped_step(double wanted, double last_step, double& scale) {
+// Each agent damps its own pull to the target when it turns back (Rprop's rule, on the agent's
+// own history only): a target part against the one it had last cycle halves its scale, every
+// other cycle lets the scale grow back by kRegrowth up to 1. The paper's fixed gain is kept
+// wherever the agent goes one way. Where the gain is too large for the curvature it meets (a
+// locked shoulder leaves the hand to the legs and the chest, whose long levers move it by
+// centimetres per cycle), eq. 4 overshoots the target every cycle and the joints reverse at their
+// speed limit: with RARM_JOINT1 locked, towards (0.26, -0.60, 1.33), the worst joint reversed 85
+// times a second and the episode took 48 kJ. Halving at each turn ends such an oscillation within
+// a few cycles. The balance part is never damped: it must answer at once when the COM nears the
+// edge, and where it and the target pull against each other the target's part keeps its sign.
+double damped_target_part(double target_part, double& last_target_part, double& scale) {
   constexpr double kTurnDamping = 0.5, kRegrowth = 1.2;
-  scale = wanted * last_step < 0 ? scale * kTurnDamping : std::min(1.0, scale * kRegrowth);
-  return scale * wanted;
+  scale = target_part * last_target_part < 0 ? scale * kTurnDamping : std::min(1.0, scale * kRegrowth);
+  last_target_part = target_part;
+  return scale * target_part;
 }
 
 }  // namespace
@@ -72,11 +74,15 @@ void step(const Model& model, const Controller& controller, CycleState& state) {
   const double gamma = a.shared.balance ? target_share(a.shared.support) : 1.0;
   for (int i = 0; i < model.size(); ++i) {
     const bool free = !controller.locked[i] && !controller.holds.held[i];
-    const double wanted = free ? agent_step(model.joints[i], state.kinematics.q[i], gamma,
-                                            controller.gains.alpha_target[i], controller.gains.alpha_com[i],
-                                            a.grad_target[i], a.grad_com[i], controller.period)
-                               : 0.0;
-    a.step[i] = damped_step(wanted, a.step[i], a.step_scale[i]);
+    if (!free) {
+      a.step[i] = 0;
+      continue;
+    }
+    const double target_part = -gamma * controller.gains.alpha_target[i] * a.grad_target[i];
+    const double com_part = -(1 - gamma) * controller.gains.alpha_com[i] * a.grad_com[i];
+    a.step[i] = agent_step(model.joints[i], state.kinematics.q[i],
+                           damped_target_part(target_part, a.last_target_part[i], a.step_scale[i]), com_part,
+                           controller.period);
   }
   step_holding_feet(model, controller.holds, controller.locked, controller.period, state.kinematics, state.holds, a.step);
 }

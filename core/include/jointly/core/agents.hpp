@@ -53,7 +53,8 @@ struct AgentData {
   Eigen::VectorXd grad_target;   // d eps_target / d q_i
   Eigen::VectorXd grad_com;      // d eps_COM / d q_i
   Eigen::VectorXd step;          // Delta q_i of this cycle
-  Eigen::VectorXd step_scale;    // each agent's own damping of its eq. 4 step, in (0, 1] (controller.hpp)
+  Eigen::VectorXd step_scale;        // each agent's own damping of its pull to the target, in (0, 1]
+  Eigen::VectorXd last_target_part;  // and that pull in the last cycle (controller.hpp)
 };
 
 AgentData make_agent_data(const Model& model);

@@ -50,10 +50,10 @@ void sense(const Model& model, const Controller& controller, const Vec3& target,
 // limits, with one difference: the target's share is min(1, D1 / D2) instead of gamma =
 // D1 / (D1 + D2) (both from the shared D1, D2), so that the COM objective acts only where the COM
 // is nearer the support edge than its centre; gamma's pull to the centre stalled low targets that
-// need the COM forward (tests/target_share_test.cpp). Each agent scales its step by its own
-// step_scale: halved whenever its step turns against the one it took last cycle, grown back by 1.2
-// per cycle up to 1 otherwise (a gradient descent that overshoots its minimum damps itself out,
-// from what the agent knows of its own joint). Then the legs follow (step_holding_feet in
+// need the COM forward (tests/target_share_test.cpp). Each agent scales the target's part of its
+// step by its own step_scale: halved whenever that part turns against its sign of the last cycle,
+// grown back by 1.2 per cycle up to 1 otherwise (a gradient descent that overshoots its minimum
+// damps itself out, from what the agent knows of itself). Then the legs follow (step_holding_feet in
 // hold.hpp: a leg vetoes what it cannot follow). Leaves the frames current, and agents.step as
 // what every joint did.
 void step(const Model& model, const Controller& controller, CycleState& state);

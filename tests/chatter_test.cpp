@@ -1,0 +1,92 @@
+// Smooth motion: an agent whose fixed gain overshoots its minimum damps itself out (a hand-made
+// pendulum), the locked-shoulder episode of issue 6 no longer oscillates, and the default gains on
+// the preset scenarios stay within the chatter measured when the damping came in.
+#include "support/hrp2_episodes.hpp"
+
+#include <jointly/fitness/fitness.hpp>
+#include <jointly/fitness/metrics.hpp>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace jointly {
+namespace {
+
+// One hinge about z at the origin, the hand 0.5 m along x; no support polygon, so the target is
+// the only objective.
+Model arm() {
+  Model m;
+  m.name = "arm";
+  JointModel j;
+  j.name = "hinge";
+  j.axis = Vec3::UnitZ();
+  j.lower = -3;
+  j.upper = 3;
+  m.joints.push_back(j);
+  m.bodies.push_back({1.0, Vec3(0.25, 0, 0)});
+  finalize_model(m);
+  return m;
+}
+
+TEST(Chatter, AnAgentWhoseGainOvershootsDampsItselfOut) {
+  const Model model = arm();
+  // With alpha = 1 eq. 4 asks 0.5 rad a cycle (|d eps / dq| is the 0.5 m lever), clamped to the
+  // 3 rad/s speed limit: 15 mrad, 7.5 mm of hand motion, so the paper's fixed gain jumps from one
+  // side of the target to the other on every cycle and never gets within 1 mm of it.
+  const Controller c = make_controller(model, {0, Vec3(0.5, 0, 0)}, {}, {}, uniform_gains(model, 1.0, 0.0));
+  const double angle = 0.3001;  // not a whole number of steps from 0
+  const Vec3 target(0.5 * std::cos(angle), 0.5 * std::sin(angle), 0);
+  CycleState s = make_cycle_state(model, Eigen::VectorXd::Zero(1));
+  MetricsRecorder recorder(model, c.period);
+  for (int k = 0; k < 60; ++k) {
+    sense(model, c, target, s);
+    recorder.observe(s);
+    step(model, c, s);
+  }
+  sense(model, c, target, s);
+  // Each turn halves the scale of the 0.5 rad asked: the step stays at the 15 mrad clamp for 5
+  // turns (0.5 / 2^5 = 16 mrad), then halves from 7.8 mrad to below 0.1 mrad in 7 more: 13 turns
+  // at most, against one every cycle without the damping.
+  EXPECT_LT(s.agents.shared.target_distance, 1e-4);
+  EXPECT_LE(recorder.metrics().chatter * recorder.metrics().time, 13);
+  EXPECT_GE(recorder.metrics().chatter * recorder.metrics().time, 1);  // it did overshoot
+}
+
+TEST(Chatter, ALockedShoulderNoLongerMakesTheBodyOscillate) {
+  // Issue 6: with RARM_JOINT1 locked the hand is left to the legs and the chest, whose long
+  // levers overshot the target every cycle: 85 reversals a second on the worst joint, 53 on
+  // average over all 30, and 48 kJ. Now 11.8, 2.7 and 178 J.
+  const auto& h = testing::hrp2();
+  const Controller c = stance_controller(h.robot, h.q0, h.robot.default_gains, {h.joint("RARM_JOINT1")});
+  MetricsRecorder recorder(h.robot.model, c.period);
+  const Episode e = run_episode(h.robot.model, c, h.q0, Vec3(0.26, -0.60, 1.33), {},
+                                [&recorder](const CycleState& s) { recorder.observe(s); });
+  EXPECT_EQ(e.outcome, Outcome::reached);
+  EXPECT_LT(recorder.metrics().energy, 1000.0);
+  EXPECT_LT(recorder.metrics().chatter, 5.0);
+  EXPECT_LT(recorder.metrics().chatter_worst_joint, 25.0);
+}
+
+TEST(Chatter, DefaultGainsOnThePresetScenarios) {
+  // Not yet the issue's goal (chatter <= 0.5 and <= 3 on the worst joint in every episode): the
+  // episodes that miss it are short ones (0.1 to 0.5 s), where one smooth turn of a joint reads as
+  // 2 to 10 per second. Measured when the damping came in: at most 0.56 and 6.6 on the episodes
+  // longer than 1 s, 3.7 and 20 on any; these bounds keep it from creeping back.
+  const auto& h = testing::hrp2();
+  for (const char* name : {"hrp2_train.json", "hrp2_heldout.json", "hrp2_smoke.json"}) {
+    const Evaluator evaluator(h.robot, load_scenario(std::string(JOINTLY_SCENARIOS) + "/" + name), FitnessKind::chatter);
+    for (const EpisodeSpec& spec : evaluator.episodes()) {
+      const EpisodeResult r = evaluator.run(h.robot.default_gains, spec);
+      const std::string what = std::string(name) + " towards " + std::to_string(spec.target.x()) + " " +
+                               std::to_string(spec.target.y()) + " " + std::to_string(spec.target.z());
+      EXPECT_EQ(r.outcome, Outcome::reached) << what;
+      const bool long_episode = r.metrics.time > 1.0;
+      EXPECT_LE(r.metrics.chatter, long_episode ? 0.7 : 4.0) << what;
+      EXPECT_LE(r.metrics.chatter_worst_joint, long_episode ? 8.0 : 21.0) << what;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace jointly
