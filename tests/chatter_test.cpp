@@ -55,8 +55,8 @@ TEST(Chatter, AnAgentWhoseGainOvershootsDampsItselfOut) {
 
 TEST(Chatter, ALockedShoulderNoLongerMakesTheBodyOscillate) {
   // Issue 6: with RARM_JOINT1 locked the hand is left to the legs and the chest, whose long
-  // levers overshot the target every cycle: 85 reversals a second on the worst joint, 53 on
-  // average over all 30, and 48 kJ. Now 11.8, 2.7 and 178 J.
+  // levers overshot the target every cycle: 89 reversals a second on the worst joint, 53 on
+  // average over all 30, and 48 kJ. Now 9.6, 2.5 and 154 J.
   const auto& h = testing::hrp2();
   const Controller c = stance_controller(h.robot, h.q0, h.robot.default_gains, {h.joint("RARM_JOINT1")});
   MetricsRecorder recorder(h.robot.model, c.period);
@@ -71,8 +71,9 @@ TEST(Chatter, ALockedShoulderNoLongerMakesTheBodyOscillate) {
 TEST(Chatter, DefaultGainsOnThePresetScenarios) {
   // Not yet the issue's goal (chatter <= 0.5 and <= 3 on the worst joint in every episode): the
   // episodes that miss it are short ones (0.1 to 0.5 s), where one smooth turn of a joint reads as
-  // 2 to 10 per second. Measured when the damping came in: at most 0.56 and 6.6 on the episodes
-  // longer than 1 s, 3.7 and 20 on any; these bounds keep it from creeping back.
+  // 2 to 20 per second. Measured when the damping came in: at most 0.37 and 3.5 on the episodes
+  // longer than 1 s, 3.7 and 20 on any (9 of the 26 episodes meet both bounds); these bounds keep
+  // it from creeping back.
   const auto& h = testing::hrp2();
   for (const char* name : {"hrp2_train.json", "hrp2_heldout.json", "hrp2_smoke.json"}) {
     const Evaluator evaluator(h.robot, load_scenario(std::string(JOINTLY_SCENARIOS) + "/" + name), FitnessKind::chatter);
@@ -82,8 +83,8 @@ TEST(Chatter, DefaultGainsOnThePresetScenarios) {
                                std::to_string(spec.target.y()) + " " + std::to_string(spec.target.z());
       EXPECT_EQ(r.outcome, Outcome::reached) << what;
       const bool long_episode = r.metrics.time > 1.0;
-      EXPECT_LE(r.metrics.chatter, long_episode ? 0.7 : 4.0) << what;
-      EXPECT_LE(r.metrics.chatter_worst_joint, long_episode ? 8.0 : 21.0) << what;
+      EXPECT_LE(r.metrics.chatter, long_episode ? 0.5 : 4.0) << what;
+      EXPECT_LE(r.metrics.chatter_worst_joint, long_episode ? 4.5 : 21.0) << what;
     }
   }
 }

@@ -56,7 +56,7 @@ double target_share(const SupportGeometry& g) {
 // wherever the agent goes one way. Where the gain is too large for the curvature it meets (a
 // locked shoulder leaves the hand to the legs and the chest, whose long levers move it by
 // centimetres per cycle), eq. 4 overshoots the target every cycle and the joints reverse at their
-// speed limit: with RARM_JOINT1 locked, towards (0.26, -0.60, 1.33), the worst joint reversed 85
+// speed limit: with RARM_JOINT1 locked, towards (0.26, -0.60, 1.33), the worst joint reversed 89
 // times a second and the episode took 48 kJ. Halving at each turn ends such an oscillation within
 // a few cycles. The balance part is never damped: it must answer at once when the COM nears the
 // edge, and where it and the target pull against each other the target's part keeps its sign.

@@ -335,8 +335,8 @@ HoldResult try_steps(const Model& model, const Holds& holds, const std::vector<c
 // exact closure fails. The same step of the carriers and the legs, halved up to kShortenings times,
 // keeps its direction and usually fits; the other joints keep theirs. Going straight to the carriers one at a time (below) reshaped the step, the next
 // cycle's whole step fitted again, and the leg joints at their limits went back and forth every
-// other cycle: 33 reversals in 3.3 s of LLEG_JOINT1 on the floor target, up to 145 per second on
-// a joint elsewhere (README: Smooth motion).
+// other cycle: on the floor target LLEG_JOINT1 and LLEG_JOINT4 reversed 33 and 35 times in 3.3 s,
+// 53 and 55 times with the elbow locked.
 bool shortened_step_follows(const Model& model, const Holds& holds, const std::vector<char>& locked, double period,
                             Data& data, HoldsData& hd, Eigen::VectorXd& step) {
   constexpr int kShortenings = 3;
