@@ -41,7 +41,9 @@ Json summary_json(const Robot& robot, const Task& task, const Episode& e, const 
           {"waypoints", task.waypoints.size()},
           {"waypoints_passed", e.waypoints_passed},
           {"max_path_deviation", m.max_path_deviation},
-          {"mean_path_deviation", m.mean_path_deviation}};
+          {"mean_path_deviation", m.mean_path_deviation},
+          {"chatter", m.chatter},
+          {"chatter_worst_joint", m.chatter_worst_joint}};
 }
 
 // --target X Y Z or --task FILE: exactly one.
@@ -94,8 +96,10 @@ void run(ReachCommand c) {
   const Controller controller = stance_controller(robot, q0, gains, failed);
   c.episode.record = !c.out_file.empty();
   MetricsRecorder recorder(robot.model, controller.period, task);
-  const Episode e = run_episode(robot.model, controller, q0, task, c.episode, [&recorder](const CycleState& s) { recorder.observe(s); });
-  Json summary = summary_json(robot, task, e, recorder.metrics());
+  const Episode e = run_episode(robot.model, controller, q0, task, c.episode,
+                                [&recorder](const CycleState& s) { recorder.observe(s); });
+  const MotionMetrics& m = recorder.metrics();
+  Json summary = summary_json(robot, task, e, m);
   if (!c.out_file.empty()) {
     Json full = summary;
     full["task"] = task_json(task);
@@ -114,10 +118,11 @@ void run(ReachCommand c) {
             << e.cycles * controller.period << " s)\n"
             << "final distance " << e.final_distance << " m, max foot slip " << e.max_foot_slip
             << " m, min support margin " << e.min_support_margin << " m\n"
-            << "the held leg vetoed part of the step in " << e.vetoed_cycles << " cycles\n";
+            << "the held leg vetoed part of the step in " << e.vetoed_cycles << " cycles\n"
+            << "chatter " << m.chatter << " reversals/s per joint, worst joint " << m.chatter_worst_joint << "/s\n";
   if (task.waypoints.size() > 1)
     std::cout << "waypoints passed " << e.waypoints_passed << " of " << task.waypoints.size() << ", path deviation mean "
-              << recorder.metrics().mean_path_deviation << " m, max " << recorder.metrics().max_path_deviation << " m\n";
+              << m.mean_path_deviation << " m, max " << m.max_path_deviation << " m\n";
 }
 
 }  // namespace

@@ -20,6 +20,10 @@ void check_evaluation(const jointly::Evaluation& e, const std::string& what) {
   require_finite(e.mean.smoothness, what + " smoothness");
   require_finite(e.mean.max_path_deviation, what + " max_path_deviation");
   require_finite(e.mean.mean_path_deviation, what + " mean_path_deviation");
+  require_finite(e.mean.chatter, what + " chatter");
+  require_finite(e.mean.chatter_worst_joint, what + " chatter_worst_joint");
+  require_finite(e.largest.chatter, what + " largest chatter");
+  require_finite(e.largest.chatter_worst_joint, what + " largest chatter_worst_joint");
   for (double f : e.fitness_by_kind) require_finite(f, what + " fitness_by_kind");
 }
 

@@ -13,6 +13,14 @@
 //               of the hand's distance from the desired path: the polyline from where the hand
 //               starts through the task's waypoints in order (for a point target, the straight
 //               line to it). What following a trajectory (paper, section 5.2) is judged on.
+//   chatter     1/s  joint reversals per second, averaged over the joints: a step of joint i is
+//                    significant when |dq_i| > kChatterStep, and it is a reversal when its sign is
+//                    opposite to that of joint i's last significant step. Smaller steps neither
+//                    count nor reset it, so +, 0, 0, - is one reversal and +, -, + two: a joint
+//                    cannot hide a back and forth behind a cycle at rest. A joint that turns once,
+//                    smoothly, counts once too, and in a 0.1 s episode that alone reads as 10 per
+//                    second. Each joint's count is divided by the episode's time.
+//   chatter_worst_joint  1/s  the same for the joint that reverses most
 #pragma once
 
 #include <jointly/core/episode.hpp>
@@ -29,7 +37,11 @@ struct MotionMetrics {
   double smoothness = 0;
   double max_path_deviation = 0;
   double mean_path_deviation = 0;
+  double chatter = 0;
+  double chatter_worst_joint = 0;
 };
+
+inline constexpr double kChatterStep = 1e-4;  // rad (or m) per cycle: smaller steps are not chatter
 
 inline constexpr double kGravity = 9.81;  // m/s^2, along -z of the world frame
 
@@ -59,6 +71,8 @@ class MetricsRecorder {
   const MotionMetrics& metrics() const { return metrics_; }
 
  private:
+  void count_reversals(const Eigen::VectorXd& q);  // needs metrics_.time > 0, previous_q_
+
   const Model& model_;
   double period_;
   int cycles_seen_ = 0;
@@ -67,6 +81,8 @@ class MetricsRecorder {
   std::vector<Vec3> previous_coms_, previous_velocities_;
   PathDeviation deviation_;
   Vec3 hands_[4];  // the last four hand positions, newest first
+  Eigen::VectorXd last_significant_step_;  // per joint, 0 before the first
+  Eigen::VectorXd reversals_;
 };
 
 // The positive work a constant force does to take a body of `mass` from velocity v1 to v2.
