@@ -4,6 +4,7 @@ add_library(jointly_core
   src/episode.cpp
   src/hold.cpp
   src/model.cpp
+  src/speed.cpp
   src/support.cpp)
 target_include_directories(jointly_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(jointly_core PUBLIC Eigen3::Eigen)

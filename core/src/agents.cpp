@@ -32,6 +32,7 @@ AgentData make_agent_data(const Model& model) {
   const int n = model.size();
   AgentData a;
   a.subtree.resize(n);
+  a.hand_derivative.assign(n, Vec3::Zero());
   a.grad_target = Eigen::VectorXd::Zero(n);
   a.grad_com = Eigen::VectorXd::Zero(n);
   a.step = Eigen::VectorXd::Zero(n);
@@ -50,11 +51,15 @@ void backward_sweep(const Model& model, const Data& data, const BodyPoint& hand,
   }
 }
 
-void share(const Model& model, const SupportPolygon& support, const Vec3& target, AgentData& agents) {
+void share(const Model& model, const SupportPolygon& support, const Vec3& target, double period, AgentData& agents) {
   SharedState& s = agents.shared;
   const Subtree& all = agents.root;
   s.target = target;
-  s.hand = model.world_from_root.act(all.hand);
+  const Vec3 hand = model.world_from_root.act(all.hand);
+  s.hand_velocity_known = agents.shared_before;
+  s.hand_velocity = s.hand_velocity_known ? Vec3((hand - s.hand) / period) : Vec3::Zero();
+  agents.shared_before = true;
+  s.hand = hand;
   s.total_mass = all.mass;
   s.com = model.world_from_root.act(all.first_moment / all.mass);
   s.target_distance = (s.hand - target).norm();
@@ -83,6 +88,7 @@ void agent_gradients(const Model& model, const Data& data, AgentData& agents) {
                         : revolute    ? Vec3(r * joint.axis.cross(sub.hand))
                                       : Vec3(r * joint.axis);
     const Vec3 d_moment = moment_derivative(model, data, agents, i);
+    agents.hand_derivative[i] = d_hand;
     agents.grad_target[i] = toward_target.dot(d_hand);
     agents.grad_com[i] = toward_centre.dot(d_moment.head<2>());
   }
@@ -97,9 +103,9 @@ Vec3 moment_derivative(const Model& model, const Data& data, const AgentData& ag
 }
 
 void agents_sense(const Model& model, const Data& data, const BodyPoint& hand,
-                  const SupportPolygon& support, const Vec3& target, AgentData& agents) {
+                  const SupportPolygon& support, const Vec3& target, double period, AgentData& agents) {
   backward_sweep(model, data, hand, agents);
-  share(model, support, target, agents);
+  share(model, support, target, period, agents);
   agent_gradients(model, data, agents);
 }
 

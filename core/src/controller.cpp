@@ -1,6 +1,8 @@
 #include <jointly/core/controller.hpp>
 
 #include <algorithm>
+#include <cmath>
+#include <limits>
 #include <stdexcept>
 
 namespace jointly {
@@ -20,14 +22,14 @@ Controller make_controller(const Model& model, BodyPoint hand, SupportPolygon su
 }
 
 CycleState make_cycle_state(const Model& model, const Eigen::VectorXd& q) {
-  CycleState s{make_data(model), make_agent_data(model), make_holds_data(model)};
+  CycleState s{make_data(model), make_agent_data(model), make_holds_data(model), make_speed_data(model)};
   set_configuration(model, s.kinematics, q);
   forward_kinematics(model, s.kinematics);
   return s;
 }
 
 void sense(const Model& model, const Controller& controller, const Vec3& target, CycleState& state) {
-  agents_sense(model, state.kinematics, controller.hand, controller.support, target, state.agents);
+  agents_sense(model, state.kinematics, controller.hand, controller.support, target, controller.period, state.agents);
   measure_holds(model, state.kinematics, controller.holds, state.holds);
 }
 
@@ -51,19 +53,65 @@ double target_share(const SupportGeometry& g) {
   return g.edge_distance >= g.centre_distance ? 1.0 : g.edge_distance / g.centre_distance;
 }
 
+// How many times larger agent i's step dq, now taken (q is where it ended), could have been
+// within the joint's speed and position limits, and 1 if a held leg's veto cut it from `asked`:
+// then a larger coefficient would not move the joint further.
+double step_headroom(const JointModel& joint, double q, double dq, double asked, double period) {
+  constexpr double kRoundOff = 1e-9;
+  const double size = std::abs(dq);
+  if (size < std::abs(asked) * (1 - kRoundOff)) return 1;
+  if (size == 0) return std::numeric_limits<double>::infinity();
+  const double to_limit = dq > 0 ? joint.upper - (q - dq) : (q - dq) - joint.lower;
+  return std::min(joint.max_speed * period, to_limit) / size;
+}
+
+// Each agent's part of the hand's motion in the step just taken: dP/dq_i (sensed before the step)
+// times its own step, and how much further its step could have gone.
+void record_contributions(const Model& model, const Controller& controller, CycleState& state) {
+  SpeedData& speed = state.speed;
+  const AgentData& a = state.agents;
+  for (int i = 0; i < model.size(); ++i) {
+    speed.contribution[i] = a.hand_derivative[i] * a.step[i];
+    speed.headroom[i] = step_headroom(model.joints[i], state.kinematics.q[i], a.step[i], speed.asked[i], controller.period);
+  }
+}
+
 }  // namespace
+
+void adapt_speed(const Controller& controller, CycleState& state) {
+  SpeedData& speed = state.speed;
+  const Vec3& velocity = state.agents.shared.hand_velocity;
+  if (!speed.active || !state.agents.shared.hand_velocity_known) {
+    speed.saturated = false;  // nothing measured yet: the first cycle keeps K_s = 1
+    return;
+  }
+  speed.saturated = speed_out_of_reach(speed, velocity, controller.period);
+  if (speed.mode == SpeedProfile::Mode::central) {
+    const bool may_raise = hand_can_speed_up(speed, velocity, controller.period);
+    speed.gain.setConstant(central_speed_gain(speed.gain[0], velocity.norm(), speed.desired, may_raise));
+    return;
+  }
+  for (Eigen::Index i = 0; i < speed.gain.size(); ++i)
+    speed.gain[i] = agent_speed_gain(speed.gain[i], speed.contribution[i], speed.limited(i), velocity, speed.desired,
+                                     controller.period);
+}
 
 void step(const Model& model, const Controller& controller, CycleState& state) {
   AgentData& a = state.agents;
   const double gamma = a.shared.balance ? target_share(a.shared.support) : 1.0;
+  const Eigen::VectorXd& speed_gain = state.speed.gain;
   for (int i = 0; i < model.size(); ++i) {
     const bool free = !controller.locked[i] && !controller.holds.held[i];
+    // K_s,i multiplies alpha_i (section 5.3), hence the whole of eq. 4, before the limits.
     a.step[i] = free ? agent_step(model.joints[i], state.kinematics.q[i], gamma,
-                                  controller.gains.alpha_target[i], controller.gains.alpha_com[i],
-                                  a.grad_target[i], a.grad_com[i], controller.period)
+                                  speed_gain[i] * controller.gains.alpha_target[i],
+                                  speed_gain[i] * controller.gains.alpha_com[i], a.grad_target[i], a.grad_com[i],
+                                  controller.period)
                      : 0.0;
   }
+  if (state.speed.active) state.speed.asked = a.step;
   step_holding_feet(model, controller.holds, controller.locked, controller.period, state.kinematics, state.holds, a.step);
+  if (state.speed.active) record_contributions(model, controller, state);
 }
 
 void control_cycle(const Model& model, const Controller& controller, const Vec3& target, CycleState& state) {

@@ -127,15 +127,14 @@ Evaluation evaluation_from_json(const Json& j, const std::string& where) {
   e.worst = number(j, "worst", where);
   e.episodes = static_cast<int>(integer_within(required(j, "episodes", where), key_path(where, "episodes"), 0, kMaxEpisodes));
   e.reached = static_cast<int>(integer_within(required(j, "reached", where), key_path(where, "reached"), 0, e.episodes));
-  const std::string metrics_where = key_path(where, "metrics");
-  const Json& m = required(j, "metrics", where);
-  require_object(m, metrics_where, {"time_s", "distance_m", "energy_J", "smoothness"});
-  e.mean = {number(m, "time_s", metrics_where), number(m, "distance_m", metrics_where), number(m, "energy_J", metrics_where),
-            number(m, "smoothness", metrics_where)};
+  e.mean = metrics_from_json(required(j, "metrics", where), key_path(where, "metrics"));
   const std::string kinds_where = key_path(where, "fitness_by_kind");
-  const Json& kinds = array(required(j, "fitness_by_kind", where), kinds_where, "3 numbers");
-  if (kinds.size() != 3) throw InputError(kinds_where + ": expected 3 numbers, got " + shown(kinds));
-  for (std::size_t k = 0; k < 3; ++k) e.fitness_by_kind[k] = finite_number(kinds[k], kinds_where + "[" + std::to_string(k) + "]");
+  const std::size_t kinds_count = e.fitness_by_kind.size();
+  const std::string expected = std::to_string(kinds_count) + " numbers";
+  const Json& kinds = array(required(j, "fitness_by_kind", where), kinds_where, expected);
+  if (kinds.size() != kinds_count) throw InputError(kinds_where + ": expected " + expected + ", got " + shown(kinds));
+  for (std::size_t k = 0; k < kinds_count; ++k)
+    e.fitness_by_kind[k] = finite_number(kinds[k], kinds_where + "[" + std::to_string(k) + "]");
   return e;
 }
 

@@ -47,9 +47,22 @@ void MetricsRecorder::observe(const CycleState& state) {
     const Vec3 jerk = (hands_[0] - 3 * hands_[1] + 3 * hands_[2] - hands_[3]) / std::pow(period_, 3);
     metrics_.smoothness += jerk.squaredNorm() * period_;
   }
+  observe_speed(state);
   previous_q_ = d.q;
   previous_torque_ = torque_;
   ++cycles_seen_;
+}
+
+void MetricsRecorder::observe_speed(const CycleState& state) {
+  if (!state.speed.active) return;
+  const double step_start = (cycles_seen_ - 1) * period_;  // of the step that the shared velocity measured
+  if (cycles_seen_ > 0 && step_start >= kSpeedSettling - 1e-9 * period_) {
+    const double error = state.agents.shared.hand_velocity.norm() - previous_desired_speed_;
+    speed_error_squares_ += error * error;
+    ++speed_samples_;
+    metrics_.speed_error = std::sqrt(speed_error_squares_ / speed_samples_);
+  }
+  previous_desired_speed_ = state.speed.desired;
 }
 
 }  // namespace jointly

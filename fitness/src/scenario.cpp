@@ -4,8 +4,43 @@
 
 namespace jointly {
 
+SpeedProfile read_speed_profile(const Json& json, const std::string& where) {
+  require_object(json, where, {"profile", "speed", "duration", "mode"});
+  SpeedProfile p;
+  const std::string profile_where = key_path(where, "profile");
+  const std::string profile = text(required(json, "profile", where), profile_where);
+  const auto shape = speed_shape_named(profile);
+  if (!shape) throw InputError(profile_where + ": unknown speed profile '" + profile + "' (constant or minimum-jerk)");
+  p.shape = *shape;
+  const bool constant = p.shape == SpeedProfile::Shape::constant;
+  const char* needed = constant ? "speed" : "duration";
+  const char* unused = constant ? "duration" : "speed";
+  if (json.contains(unused))
+    throw InputError(key_path(where, unused) + ": not used by the " + profile + " profile");
+  const Json& value = required(json, needed, where);
+  if (constant)
+    p.speed = number_within(value, key_path(where, needed), kMinSpeed, kMaxSpeed);
+  else
+    p.duration = number_within(value, key_path(where, needed), kMinDuration, kMaxDuration);
+  if (json.contains("mode")) {
+    const std::string mode_where = key_path(where, "mode");
+    const std::string mode = text(json["mode"], mode_where);
+    const auto m = speed_mode_named(mode);
+    if (!m) throw InputError(mode_where + ": unknown speed mode '" + mode + "' (central or distributed)");
+    p.mode = *m;
+  }
+  return p;
+}
+
+Json speed_profile_json(const SpeedProfile& p) {
+  Json j = {{"profile", speed_shape_name(p.shape)}, {"mode", speed_mode_name(p.mode)}};
+  if (p.shape == SpeedProfile::Shape::constant) j["speed"] = p.speed;
+  else j["duration"] = p.duration;
+  return j;
+}
+
 Scenario read_scenario(const Json& json, const std::string& where) {
-  require_object(json, where, {"name", "start_posture", "targets", "failure_sets", "max_cycles", "tolerance"});
+  require_object(json, where, {"name", "start_posture", "targets", "failure_sets", "max_cycles", "tolerance", "speed"});
   Scenario s;
   s.source = where;
   if (json.contains("name")) s.name = text(json["name"], key_path(where, "name"));
@@ -32,6 +67,7 @@ Scenario read_scenario(const Json& json, const std::string& where) {
   read_integer(json, "max_cycles", where, 1, kMaxCycles, s.episode.max_cycles);
   if (json.contains("tolerance"))
     s.episode.tolerance = number_within(json["tolerance"], key_path(where, "tolerance"), kMinTolerance, kMaxLength);
+  if (json.contains("speed")) s.speed = read_speed_profile(json["speed"], key_path(where, "speed"));
   return s;
 }
 
@@ -43,6 +79,7 @@ Json scenario_json(const Scenario& s) {
   Json j = {{"name", s.name}, {"targets", targets}, {"failure_sets", s.failure_sets},
             {"max_cycles", s.episode.max_cycles}, {"tolerance", s.episode.tolerance}};
   if (!s.start_posture.empty()) j["start_posture"] = s.start_posture;
+  if (s.speed.shape != SpeedProfile::Shape::none) j["speed"] = speed_profile_json(s.speed);
   return j;
 }
 

@@ -2,6 +2,8 @@
 #include "cli_common.hpp"
 
 #include <jointly/core/episode.hpp>
+#include <jointly/core/error.hpp>
+#include <jointly/fitness/metrics.hpp>
 #include <jointly/fitness/scenario.hpp>
 #include <jointly/runs/commands.hpp>
 #include <jointly/runs/output.hpp>
@@ -13,9 +15,18 @@
 namespace jointly {
 namespace {
 
+// --speed, --speed-profile, --duration, --speed-mode as given (0 / empty: not given).
+struct SpeedOptions {
+  double speed = 0;
+  std::string profile;
+  double duration = 0;
+  std::string mode;
+};
+
 struct ReachCommand {
   RobotOptions robot;
   std::vector<std::string> target;
+  SpeedOptions speed;
   std::string alpha_file;
   std::vector<std::string> failed;
   std::string posture;
@@ -24,16 +35,45 @@ struct ReachCommand {
   bool json = false;
 };
 
-Json summary_json(const Robot& robot, const Vec3& target, const Episode& e) {
-  return {{"robot", robot.model.name},
-          {"target", json_of(target)},
-          {"outcome", outcome_name(e.outcome)},
-          {"cycles", e.cycles},
-          {"final_distance", e.final_distance},
-          {"max_foot_slip", e.max_foot_slip},
-          {"max_foot_tilt", e.max_foot_tilt},
-          {"min_support_margin", e.min_support_margin},
-          {"vetoed_cycles", e.vetoed_cycles}};
+// The profile the speed options ask for; a combination that says nothing sensible is an InputError.
+SpeedProfile speed_profile_of(const SpeedOptions& o) {
+  SpeedProfile p;
+  const std::string profile = o.profile.empty() && o.speed > 0 ? "constant" : o.profile;
+  if (profile.empty()) {
+    if (o.duration > 0) throw InputError("--duration: needs --speed-profile minimum-jerk");
+    if (!o.mode.empty()) throw InputError("--speed-mode " + o.mode + ": needs --speed or --speed-profile");
+    return p;
+  }
+  p.shape = *speed_shape_named(profile);  // the option's check admits these names only
+  if (!o.mode.empty()) p.mode = *speed_mode_named(o.mode);
+  if (p.shape == SpeedProfile::Shape::constant) {
+    if (o.speed == 0) throw InputError("--speed-profile constant: needs --speed V");
+    if (o.duration > 0) throw InputError("--duration: not used by --speed-profile constant");
+    p.speed = o.speed;
+  } else {
+    if (o.duration == 0) throw InputError("--speed-profile minimum-jerk: needs --duration T");
+    if (o.speed > 0) throw InputError("--speed: not used by --speed-profile minimum-jerk");
+    p.duration = o.duration;
+  }
+  return p;
+}
+
+Json summary_json(const Robot& robot, const Task& task, const Episode& e, const MotionMetrics& m) {
+  Json j = {{"robot", robot.model.name},
+            {"target", json_of(task.target())},
+            {"outcome", outcome_name(e.outcome)},
+            {"cycles", e.cycles},
+            {"final_distance", e.final_distance},
+            {"max_foot_slip", e.max_foot_slip},
+            {"max_foot_tilt", e.max_foot_tilt},
+            {"min_support_margin", e.min_support_margin},
+            {"vetoed_cycles", e.vetoed_cycles}};
+  if (task.speed.shape != SpeedProfile::Shape::none) {
+    j["speed"] = speed_profile_json(task.speed);
+    j["speed_rms_error"] = m.speed_error;
+    j["speed_saturated_cycles"] = e.speed_saturated_cycles;
+  }
+  return j;
 }
 
 // The skeleton for pictures: the root body, then each joint's body, with its parent's index.
@@ -46,7 +86,7 @@ Json skeleton_json(const Model& model) {
   return {{"bodies", names}, {"parents", parents}};
 }
 
-Json trace_json(const Robot& robot, const Episode& e) {
+Json trace_json(const Robot& robot, const Episode& e, SpeedProfile::Mode speed_mode) {
   const Model& model = robot.model;
   Json joints = Json::array();
   for (const JointModel& j : model.joints) joints.push_back(j.name);
@@ -57,20 +97,31 @@ Json trace_json(const Robot& robot, const Episode& e) {
     forward_kinematics(model, data);
     Json bodies = Json::array({json_of(model.world_from_root.translation)});
     for (const Frame& f : data.world_from_body) bodies.push_back(json_of(f.translation));
-    cycles.push_back({{"q", std::vector<double>(r.q.data(), r.q.data() + r.q.size())},
-                      {"hand", json_of(r.hand)},
-                      {"com", json_of(r.com)},
-                      {"gamma", r.gamma},
-                      {"target_distance", r.target_distance},
-                      {"com_distance", r.com_distance},
-                      {"support_margin", r.support_margin},
-                      {"bodies", bodies}});
+    Json cycle = {{"q", std::vector<double>(r.q.data(), r.q.data() + r.q.size())},
+                  {"hand", json_of(r.hand)},
+                  {"com", json_of(r.com)},
+                  {"gamma", r.gamma},
+                  {"target_distance", r.target_distance},
+                  {"com_distance", r.com_distance},
+                  {"support_margin", r.support_margin},
+                  {"hand_speed", r.hand_speed},
+                  {"bodies", bodies}};
+    if (r.speed_gain.size() > 0) {
+      cycle["desired_speed"] = r.desired_speed;
+      // Central mode: the one K_s; distributed: every agent's K_s,i, in the joints' order.
+      if (speed_mode == SpeedProfile::Mode::central)
+        cycle["speed_gain"] = r.speed_gain[0];
+      else
+        cycle["speed_gains"] = std::vector<double>(r.speed_gain.data(), r.speed_gain.data() + r.speed_gain.size());
+    }
+    cycles.push_back(cycle);
   }
   return {{"joints", joints}, {"skeleton", skeleton_json(model)}, {"trace", cycles}};
 }
 
 void run(ReachCommand c) {
-  const Vec3 target = parse_point(c.target, "--target");
+  Task task = point_task(parse_point(c.target, "--target"));
+  task.speed = speed_profile_of(c.speed);
   if (!c.out_file.empty()) check_writable_file(c.out_file);
   const Robot robot = load_robot(c.robot);
   const Gains gains = c.alpha_file.empty() ? robot.default_gains : read_gains(robot, c.alpha_file);
@@ -78,14 +129,16 @@ void run(ReachCommand c) {
   const Eigen::VectorXd& q0 = posture(robot, c.posture.empty() ? robot.start_posture : c.posture, "--posture");
   const Controller controller = stance_controller(robot, q0, gains, failed);
   c.episode.record = !c.out_file.empty();
-  const Episode e = run_episode(robot.model, controller, q0, target, c.episode);
-  Json summary = summary_json(robot, target, e);
+  MetricsRecorder recorder(robot.model, controller.period);
+  const Episode e = run_episode(robot.model, controller, q0, task, c.episode,
+                                [&recorder](const CycleState& s) { recorder.observe(s); });
+  Json summary = summary_json(robot, task, e, recorder.metrics());
   if (!c.out_file.empty()) {
     Json full = summary;
     full["period"] = controller.period;
     full["support_polygon"] = Json::array();
     for (const Vec2& v : controller.support.vertices) full["support_polygon"].push_back({v.x(), v.y()});
-    full.update(trace_json(robot, e));
+    full.update(trace_json(robot, e, task.speed.mode));
     write_json_atomically(c.out_file, full);
   }
   if (c.json) {
@@ -97,6 +150,9 @@ void run(ReachCommand c) {
             << "final distance " << e.final_distance << " m, max foot slip " << e.max_foot_slip
             << " m, min support margin " << e.min_support_margin << " m\n"
             << "the held leg vetoed part of the step in " << e.vetoed_cycles << " cycles\n";
+  if (task.speed.shape != SpeedProfile::Shape::none)
+    std::cout << "hand speed: RMS error " << recorder.metrics().speed_error << " m/s after " << kSpeedSettling
+              << " s; out of reach in " << e.speed_saturated_cycles << " cycles\n";
 }
 
 }  // namespace
@@ -112,6 +168,14 @@ void add_reach_command(CLI::App& app) {
   cmd->add_option("--max-cycles", options->episode.max_cycles, "cycle limit")->capture_default_str()->check(integer_from(1, kMaxCycles));
   cmd->add_option("--tolerance", options->episode.tolerance, "reached below this distance (m)")
       ->capture_default_str()->check(number_from(kMinTolerance, kMaxLength));
+  cmd->add_option("--speed", options->speed.speed, "hand speed (m/s): a constant speed profile")
+      ->check(number_from(kMinSpeed, kMaxSpeed));
+  cmd->add_option("--speed-profile", options->speed.profile, "constant (with --speed) or minimum-jerk (with --duration)")
+      ->check(CLI::IsMember({"constant", "minimum-jerk"}));
+  cmd->add_option("--duration", options->speed.duration, "minimum-jerk profile: time to the target (s)")
+      ->check(number_from(kMinDuration, kMaxDuration));
+  cmd->add_option("--speed-mode", options->speed.mode, "speed control: central (eq. 6, one K_s) or distributed (every agent its own)")
+      ->check(CLI::IsMember({"central", "distributed"}));
   cmd->add_option("--out", options->out_file, "write the recorded episode (JSON)");
   cmd->add_flag("--json", options->json, "print the summary as JSON");
   cmd->callback([options] { run(*options); });

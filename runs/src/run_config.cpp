@@ -67,7 +67,10 @@ RunConfig parse_run_config(const Json& json, const std::string& where, const std
   } else {
     c.scenario = read_scenario(scenario, scenario_where);
   }
-  c.fitness = fitness_kind(text(required(json, "fitness", where), key_path(where, "fitness")), key_path(where, "fitness"));
+  const std::string fitness_where = key_path(where, "fitness");
+  c.fitness = fitness_kind(text(required(json, "fitness", where), fitness_where), fitness_where);
+  if (c.fitness == FitnessKind::speed_error && c.scenario.speed.shape == SpeedProfile::Shape::none)
+    throw InputError(fitness_where + ": speed_error needs a scenario with a \"speed\" profile");
   if (json.contains("optimizer")) read_optimizer(json["optimizer"], key_path(where, "optimizer"), c);
   read_integer(json, "population", where, 2, kMaxPopulation, c.ga.population);
   read_integer(json, "generations", where, 0, kMaxGenerations, c.ga.generations);

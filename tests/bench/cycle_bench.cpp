@@ -4,6 +4,10 @@
 //   BM_AgentCycle/hrp2      control_cycle() on the built-in HRP-2 standing on both feet: sense
 //                           (backward sweep, shared state, every agent's gradients) then step
 //                           (eq. 4, forward sweep, the left leg's closure).
+//   BM_AgentCycle/hrp2_speed_central, /hrp2_speed_distributed
+//                           the same cycle under hand speed control at 0.1 m/s, as run_episode
+//                           runs it: sense, adapt_speed (eq. 6, or every agent's own law), step
+//                           (which also records every agent's contribution to the hand's motion).
 //   BM_AgentSense/hrp2      sense() alone, on fixed frames: the backward sweep and the gradients.
 //   BM_AgentForward/hrp2    forward_kinematics() alone: the agents' forward sweep.
 //   BM_KdlTreeFkCom/hrp2    KDL on the KDL tree of the same URDF (tests/support KdlFlatTree):
@@ -38,9 +42,12 @@ namespace {
 
 constexpr int kResetEvery = 300;
 
+// Back at q0, and the speed law starts afresh (no hand velocity across the jump).
 void reset(const Model& model, CycleState& state, const Eigen::VectorXd& q0) {
   set_configuration(model, state.kinematics, q0);
   forward_kinematics(model, state.kinematics);
+  state.agents.shared_before = false;
+  state.speed.gain.setOnes();
 }
 
 void joint_counters(benchmark::State& state, int joints) {
@@ -50,17 +57,27 @@ void joint_counters(benchmark::State& state, int joints) {
       benchmark::Counter(joints, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
 
-// Runs control cycles towards `target` from q0, back at q0 every kResetEvery cycles.
+// Runs control cycles towards `target` from q0, back at q0 every kResetEvery cycles; at a
+// constant hand speed when `speed` has a shape.
 void run_cycles(benchmark::State& state, const Model& model, const Controller& controller,
-                const Eigen::VectorXd& q0, const Vec3& target) {
+                const Eigen::VectorXd& q0, const Vec3& target, const SpeedProfile& speed = {}) {
   CycleState cycle = make_cycle_state(model, q0);
+  cycle.speed.active = speed.shape != SpeedProfile::Shape::none;
+  cycle.speed.mode = speed.mode;
+  cycle.speed.desired = speed.speed;
   int since_reset = 0;
   for (auto _ : state) {
     if (++since_reset == kResetEvery) {
       reset(model, cycle, q0);
       since_reset = 0;
     }
-    control_cycle(model, controller, target, cycle);
+    if (cycle.speed.active) {
+      sense(model, controller, target, cycle);
+      adapt_speed(controller, cycle);
+      step(model, controller, cycle);
+    } else {
+      control_cycle(model, controller, target, cycle);
+    }
     benchmark::DoNotOptimize(cycle.kinematics.q.data());
     benchmark::ClobberMemory();
   }
@@ -84,6 +101,50 @@ void BM_AgentCycleHrp2(benchmark::State& state, Vec3 target) {
 BENCHMARK_CAPTURE(BM_AgentCycleHrp2, floor, kHrp2Target)->Name("BM_AgentCycle/hrp2");
 // A target at chest height: the same agents, the left leg's closure has less to veto.
 BENCHMARK_CAPTURE(BM_AgentCycleHrp2, chest, Vec3(0.3, -0.3, 0.8))->Name("BM_AgentCycle/hrp2_chest_target");
+
+void BM_AgentCycleHrp2Speed(benchmark::State& state, SpeedProfile::Mode mode) {
+  const Robot& robot = hrp2();
+  const Eigen::VectorXd& q0 = posture(robot, robot.start_posture);
+  const Controller controller = stance_controller(robot, q0, robot.default_gains);
+  SpeedProfile speed;
+  speed.shape = SpeedProfile::Shape::constant;
+  speed.mode = mode;
+  speed.speed = 0.1;
+  run_cycles(state, robot.model, controller, q0, kHrp2Target, speed);
+}
+// Towards the floor target, like BM_AgentCycle/hrp2, so that the two read side by side.
+BENCHMARK_CAPTURE(BM_AgentCycleHrp2Speed, central, SpeedProfile::Mode::central)->Name("BM_AgentCycle/hrp2_speed_central");
+BENCHMARK_CAPTURE(BM_AgentCycleHrp2Speed, distributed, SpeedProfile::Mode::distributed)
+    ->Name("BM_AgentCycle/hrp2_speed_distributed");
+
+// adapt_speed() alone, on the state of a cycle 50 cycles into the episode: the speed law's own
+// cost, apart from how the slower motion changes the rest of the cycle. The gains are put back
+// every time so that the law keeps working on the same numbers.
+void BM_AdaptSpeedHrp2(benchmark::State& state, SpeedProfile::Mode mode) {
+  const Robot& robot = hrp2();
+  const Eigen::VectorXd& q0 = posture(robot, robot.start_posture);
+  const Controller controller = stance_controller(robot, q0, robot.default_gains);
+  CycleState cycle = make_cycle_state(robot.model, q0);
+  cycle.speed.active = true;
+  cycle.speed.mode = mode;
+  cycle.speed.desired = 0.1;
+  for (int k = 0; k < 50; ++k) {
+    sense(robot.model, controller, kHrp2Target, cycle);
+    adapt_speed(controller, cycle);
+    step(robot.model, controller, cycle);
+  }
+  sense(robot.model, controller, kHrp2Target, cycle);
+  const Eigen::VectorXd gains = cycle.speed.gain;
+  for (auto _ : state) {
+    cycle.speed.gain = gains;
+    adapt_speed(controller, cycle);
+    benchmark::DoNotOptimize(cycle.speed.gain.data());
+    benchmark::ClobberMemory();
+  }
+  joint_counters(state, robot.model.size());
+}
+BENCHMARK_CAPTURE(BM_AdaptSpeedHrp2, central, SpeedProfile::Mode::central)->Name("BM_AdaptSpeed/hrp2_central");
+BENCHMARK_CAPTURE(BM_AdaptSpeedHrp2, distributed, SpeedProfile::Mode::distributed)->Name("BM_AdaptSpeed/hrp2_distributed");
 
 void BM_AgentSenseHrp2(benchmark::State& state) {
   const Robot& robot = hrp2();

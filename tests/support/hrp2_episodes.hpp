@@ -16,11 +16,14 @@ struct Hrp2Stance {
 
   int joint(const std::string& name) const { return robot.model.joint_index(name); }
 
-  Episode reach(const Vec3& target, const std::vector<int>& failed = {}) const {
+  Episode reach(const Task& task, const std::vector<int>& failed = {}, const CycleObserver& observe = nullptr) const {
     const Controller c = stance_controller(robot, q0, robot.default_gains, failed);
     EpisodeOptions options;
     options.record = true;
-    return run_episode(robot.model, c, q0, target, options);
+    return run_episode(robot.model, c, q0, task, options, observe);
+  }
+  Episode reach(const Vec3& target, const std::vector<int>& failed = {}) const {
+    return reach(point_task(target), failed);
   }
   Episode reach(const Vec3& target, const std::vector<std::string>& failed) const {
     return reach(target, joint_indices(robot, failed, "test"));

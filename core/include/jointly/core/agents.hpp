@@ -6,8 +6,9 @@
 //  2. backward sweep, leaves to root: agent i hands its parent what lies beyond it, expressed in
 //     the parent's frame: the hand point (if the hand is in its subtree), and the mass and first
 //     mass moment of its subtree. This is i-1T_n of the paper, plus what the COM objective needs;
-//  3. the root turns the totals into the shared values (hand and COM positions, gamma), which are
-//     propagated to every agent like the target itself (section 3.1);
+//  3. the root turns the totals into the shared values (hand and COM positions, gamma, and the
+//     hand's velocity from one cycle to the next), which are propagated to every agent like the
+//     target itself (section 3.1);
 //  4. each agent computes dP/dq_i by eq. 3 from its own frame and its subtree only, and its step
 //     by eq. 1, 2 and 4. No agent reads another agent's q or a Jacobian.
 #pragma once
@@ -44,12 +45,16 @@ struct SharedState {
   Vec2 support_centre = Vec2::Zero();
   SupportGeometry support;     // D1, D2 and gamma
   bool balance = false;        // whether there is a support polygon to stay in
+  Vec3 hand_velocity = Vec3::Zero();  // m/s, the hand's motion over the last step
+  bool hand_velocity_known = false;   // false on the first cycle: no step measured yet
 };
 
 struct AgentData {
   std::vector<Subtree> subtree;  // subtree[i]: what agent i knows of the bodies beyond its joint
   Subtree root;
   SharedState shared;
+  bool shared_before = false;    // `shared` holds a previous cycle's values (the root's memory)
+  std::vector<Vec3> hand_derivative;  // dP_hand / dq_i (eq. 3, world frame), 0 off the hand's path
   Eigen::VectorXd grad_target;   // d eps_target / d q_i
   Eigen::VectorXd grad_com;      // d eps_COM / d q_i
   Eigen::VectorXd step;          // Delta q_i of this cycle
@@ -60,15 +65,16 @@ AgentData make_agent_data(const Model& model);
 // Step 2: leaves to root. Needs the frames of a forward sweep (forward_kinematics).
 void backward_sweep(const Model& model, const Data& data, const BodyPoint& hand, AgentData& agents);
 
-// Step 3: the root's totals become the shared state.
-void share(const Model& model, const SupportPolygon& support, const Vec3& target, AgentData& agents);
+// Step 3: the root's totals become the shared state; the hand's velocity is its displacement
+// since the last share() over `period` (sharing once per cycle).
+void share(const Model& model, const SupportPolygon& support, const Vec3& target, double period, AgentData& agents);
 
 // Step 4, gradient part: eq. 2 and 3 for both objectives, each agent on its own.
 void agent_gradients(const Model& model, const Data& data, AgentData& agents);
 
 // The three steps above, on frames that are current: gradients of both objectives for every agent.
 void agents_sense(const Model& model, const Data& data, const BodyPoint& hand,
-                  const SupportPolygon& support, const Vec3& target, AgentData& agents);
+                  const SupportPolygon& support, const Vec3& target, double period, AgentData& agents);
 
 // Eq. 3 applied to agent i's subtree: the derivative, with respect to q_i, of the first mass
 // moment (sum m_k c_k) of the bodies beyond joint i, in the world frame. From agent i's own frame

@@ -4,6 +4,7 @@
 #include <jointly/core/agents.hpp>
 #include <jointly/core/hold.hpp>
 #include <jointly/core/model.hpp>
+#include <jointly/core/speed.hpp>
 #include <jointly/core/support.hpp>
 
 #include <Eigen/Core>
@@ -37,22 +38,31 @@ struct CycleState {
   Data kinematics;
   AgentData agents;
   HoldsData holds;
+  SpeedData speed;  // the speed coefficients K_s,i and what their laws read
 };
 
 // State at configuration q, with the frames of a forward sweep.
 CycleState make_cycle_state(const Model& model, const Eigen::VectorXd& q);
 
-// Gradients of every agent for the current frames (agents_sense with the controller's data), and
-// how far each held foot is from where it is held.
+// Gradients of every agent for the current frames (agents_sense with the controller's data, the
+// hand's velocity since the last sense()), and how far each held foot is from where it is held.
 void sense(const Model& model, const Controller& controller, const Vec3& target, CycleState& state);
 
-// Eq. 4 for every agent that is neither locked nor in a held leg, bounded by its speed and position
-// limits, with one difference: the target's share is min(1, D1 / D2) instead of gamma =
+// Hand speed control (speed.hpp), between sense() and step() when state.speed.active: the
+// desired speed state.speed.desired is handed to every agent, and the coefficients follow the
+// measured hand velocity, by eq. 6 for all (central) or by each agent's own law (distributed).
+// Also says whether the desired speed is out of reach (state.speed.saturated).
+void adapt_speed(const Controller& controller, CycleState& state);
+
+// Eq. 4 for every agent that is neither locked nor in a held leg, multiplied by the agent's speed
+// coefficient K_s,i (1 without speed control), bounded by its speed and position limits, with one
+// difference: the target's share is min(1, D1 / D2) instead of gamma =
 // D1 / (D1 + D2) (both from the shared D1, D2), so that the COM objective acts only where the COM
 // is nearer the support edge than its centre; gamma's pull to the centre stalled low targets that
 // need the COM forward (tests/target_share_test.cpp). Then the legs follow (step_holding_feet in
 // hold.hpp: a leg vetoes what it cannot follow). Leaves the frames current, and agents.step as
-// what every joint did.
+// what every joint did; under speed control every agent's contribution dP/dq_i dq_i to the hand's
+// motion and whether a limit clamped its step.
 void step(const Model& model, const Controller& controller, CycleState& state);
 
 // sense() then step().

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <jointly/core/controller.hpp>
+#include <jointly/core/task.hpp>
 
 #include <Eigen/Core>
 #include <functional>
@@ -32,6 +33,11 @@ struct CycleRecord {
   double target_distance = 0;
   double com_distance = 0;
   double support_margin = 0;  // D1
+  double hand_speed = 0;      // m/s, over the step before this cycle
+  // Under speed control: the desired speed for this cycle's step and the coefficients it is
+  // taken with (K_s,i; in central mode all equal K_s). Empty without speed control.
+  double desired_speed = 0;
+  Eigen::VectorXd speed_gain;
 };
 
 struct Episode {
@@ -42,6 +48,7 @@ struct Episode {
   double max_foot_tilt = 0;       // rad, the same for its orientation
   double min_support_margin = 0;  // m, smallest D1 seen (0 without a support polygon)
   int vetoed_cycles = 0;          // cycles in which a held leg could not follow the whole step
+  int speed_saturated_cycles = 0; // under speed control: cycles in which the desired speed was out of reach
   std::vector<CycleRecord> trace;
 };
 
@@ -49,6 +56,14 @@ struct Episode {
 // more for the final state: what measures a motion (fitness/metrics.hpp) looks at.
 using CycleObserver = std::function<void(const CycleState&)>;
 
+// Towards the task's target at the task's speed profile. The hand's path length, which a
+// minimum-jerk profile spreads over its duration, is the polyline from the start hand through
+// the waypoints (waypoint switching is not done here yet: the agents aim at the target).
+Episode run_episode(const Model& model, const Controller& controller, const Eigen::VectorXd& q0,
+                    const Task& task, const EpisodeOptions& options = {},
+                    const CycleObserver& observe = nullptr);
+
+// The point task (point_task(target)): no speed control.
 Episode run_episode(const Model& model, const Controller& controller, const Eigen::VectorXd& q0,
                     const Vec3& target, const EpisodeOptions& options = {},
                     const CycleObserver& observe = nullptr);

@@ -6,7 +6,54 @@
 //   distributed  each agent adapts its own K_s,i from what the messages already give it (the
 //                hand's position and velocity, propagated like the target, and its own
 //                contribution dP/dq_i dq_i); no agent reads another's K_s,i or step.
+//
+// The laws, in the log of the coefficients (a coefficient is a scale: the hand's speed is
+// proportional to it while no limit is hit, so equal ratios are equal corrections):
+//
+//   central      ln K_s += kCentralDamping ln(V_des / |v|)
+//                Eq. 6 read as an update: |v| is the speed the last K_s produced, so
+//                K_s V_des / |v| is the coefficient that would have produced V_des, and
+//                kCentralDamping = 1 would be eq. 6 itself (deadbeat where |v| is proportional to
+//                K_s). Half of it in the log halves the response to a one-cycle jitter of the
+//                measured speed (the COM objective and the held leg's veto make the hand's step
+//                vary from cycle to cycle) and still takes a tenfold error to 1 % in 7 cycles.
+//   distributed  ln K_s,i += kDistributedRate ln(V_des / |v|) clamp(w_i / kFullShare, 0, 1),
+//                w_i = (v / |v|) . c_i / (|v| dt)
+//                Agent i's step, hence its contribution c_i to the hand's displacement, is
+//                proportional to K_s,i, so d|v| / d ln K_s,i = (v / |v|) . c_i / dt: its share of
+//                the hand's speed (the shares of all agents add up to |v|), and w_i is that share
+//                as a fraction of |v|. The law is gradient descent on E = 1/2 (ln |v| - ln V_des)^2
+//                in the ln K_s,i, dE / d ln K_s,i = (ln |v| - ln V_des) w_i, with a diagonal
+//                preconditioner 1 / max(w_i, kFullShare) (positive, so still a descent direction:
+//                dE = -rate sum_i (dE / d ln K_s,i)^2 / max(w_i, kFullShare) <= 0), restricted to
+//                the agents with w_i > 0. In words: an agent that carries at least kFullShare of the
+//                hand's speed applies eq. 6's correction to its own coefficient, one that carries
+//                less applies a part in proportion, and one whose step holds the hand back (w_i <= 0,
+//                typically the COM objective's part) leaves its coefficient alone, so that E is
+//                never lowered by making agents fight each other.
+//                Why it converges: to first order one update changes ln |v| by
+//                sum_i w_i d ln K_s,i = kDistributedRate ln(V_des / |v|) G,
+//                G = sum_i w_i clamp(w_i / kFullShare, 0, 1), so the log error is multiplied by
+//                1 - kDistributedRate G. With no agent holding the hand back, sum_i w_i = 1 and
+//                G = 1 minus what the agents below kFullShare leave out, in (0, 1]: the error
+//                shrinks every cycle without changing sign, at nearly central mode's rate when a
+//                few agents carry the motion. Agents that hold the hand back (total share N-) make
+//                G up to 1 + N-; the error still shrinks while kDistributedRate (1 + N-) < 2.
+//
+// Both laws are bounded: a coefficient changes by at most a factor kMaxSpeedGainStep per cycle
+// and stays within [kMinSpeedGain, kMaxSpeedGain]. A coefficient is not raised while raising it
+// cannot act (anti-windup): in distributed mode an agent whose own last step was limited (by its
+// speed or position limit, or cut by a held leg's veto) keeps its K_s,i from growing; in central
+// mode K_s is not raised while every agent that moves the hand forward is limited.
 #pragma once
+
+#include <jointly/core/frame.hpp>
+#include <jointly/core/model.hpp>
+
+#include <Eigen/Core>
+#include <optional>
+#include <string_view>
+#include <vector>
 
 namespace jointly {
 
@@ -24,5 +71,65 @@ struct SpeedProfile {
   double speed = 0;     // m/s, for constant
   double duration = 0;  // s, for minimum_jerk
 };
+
+// Names as files and the command line spell them: "constant", "minimum-jerk"; "central",
+// "distributed". nullopt for any other name ("none" is not a name: no profile is none).
+std::optional<SpeedProfile::Shape> speed_shape_named(std::string_view name);
+std::optional<SpeedProfile::Mode> speed_mode_named(std::string_view name);
+std::string_view speed_shape_name(SpeedProfile::Shape shape);
+std::string_view speed_mode_name(SpeedProfile::Mode mode);
+
+inline constexpr double kMinSpeedGain = 1e-3;
+inline constexpr double kMaxSpeedGain = 1e2;
+inline constexpr double kMaxSpeedGainStep = 2;  // per cycle, either way
+
+// The desired hand speed t s into an episode whose hand has `path_length` m to go (the polyline
+// from the start to the target). Constant: `speed`. Minimum jerk (Flash and Hogan): the speed of
+// x(t) = L (10 tau^3 - 15 tau^4 + 6 tau^5), tau = t / T, that is
+// L / T (30 tau^2 - 60 tau^3 + 30 tau^4) for 0 <= tau <= 1 and 0 after: at rest at both ends,
+// 1.875 L / T at mid-course, L in all. None: 0.
+double desired_speed(const SpeedProfile& profile, double t, double path_length);
+
+// What the speed law reads and writes in a cycle, allocated once (part of CycleState). Every
+// per-agent entry is agent i's own: its update reads nothing else of another agent.
+struct SpeedData {
+  bool active = false;            // a profile is followed (the gains change)
+  SpeedProfile::Mode mode = SpeedProfile::Mode::central;
+  double desired = 0;             // m/s: V_des for this cycle's step, handed to every agent like the target
+  Eigen::VectorXd gain;           // K_s,i; in central mode all equal K_s
+  Eigen::VectorXd asked;          // agent i's last step as it asked for it, before a held leg's veto
+  std::vector<Vec3> contribution; // c_i = dP/dq_i dq_i of agent i's last step (world frame, m)
+  // How many times larger agent i's last step could have been within its speed and position
+  // limits and the veto (1: it was limited; infinite for a zero step).
+  std::vector<double> headroom;
+  bool saturated = false;         // the desired speed is out of reach this cycle (see speed_out_of_reach)
+
+  bool limited(std::size_t i) const { return headroom[i] <= 1 + 1e-9; }
+};
+
+SpeedData make_speed_data(const Model& model);
+
+// Agent i's share of the hand's speed, d|v| / d ln K_s,i = (v / |v|) . c_i / dt (m/s); 0 when
+// the hand does not move.
+double speed_share(const Vec3& hand_velocity, const Vec3& contribution, double period);
+
+// Eq. 6 as an update (see the top of this file): K_s after a cycle at hand speed `measured`.
+// `may_raise` false keeps it from growing.
+double central_speed_gain(double gain, double measured, double desired, bool may_raise);
+
+// Agent i's own update of K_s,i (see the top of this file), from the shared hand velocity and
+// desired speed and its own gain, contribution and limit flag only.
+double agent_speed_gain(double gain, const Vec3& contribution, bool limited, const Vec3& hand_velocity,
+                        double desired, double period);
+
+// Whether some agent that moves the hand forward (positive share) could still take a larger step.
+bool hand_can_speed_up(const SpeedData& speed, const Vec3& hand_velocity, double period);
+
+// The hand is slower than desired, and would still be with every coefficient at its bound: to
+// first order, sum_i s_i x (for s_i > 0: how much agent i's step could grow, by its coefficient
+// up to kMaxSpeedGain and its step up to its limits; for s_i < 0: kMinSpeedGain / K_s,i) stays
+// below the desired speed, s_i the agents' shares. A diagnostic over every agent, read by the
+// episode (and by central mode), never by an agent's own law.
+bool speed_out_of_reach(const SpeedData& speed, const Vec3& hand_velocity, double period);
 
 }  // namespace jointly

@@ -20,6 +20,10 @@ struct Task {
 };
 
 // The one-waypoint task: what a point target always was.
-inline Task point_task(const Vec3& target) { return Task{{target}}; }
+inline Task point_task(const Vec3& target) {
+  Task task;
+  task.waypoints = {target};
+  return task;
+}
 
 }  // namespace jointly

@@ -1,7 +1,7 @@
 // Fitness of a set of gains on a scenario (lower is better).
 //
-// Each episode scores its metric (time in s, hand distance in m or energy in J) when the hand
-// reached the target, capped at kReachedCap; an episode that did not reach (fell, stalled, hit
+// Each episode scores its metric (time in s, hand distance in m, energy in J or the speed
+// tracking error in m/s) when the hand reached the target, capped at kReachedCap; an episode that did not reach (fell, stalled, hit
 // the cycle limit) scores kMissPenalty + kMissPerMetre x its final distance in m. The fitness is
 // the mean score over the scenario's episodes, so with up to 1000 episodes any candidate that
 // reaches everywhere beats any candidate that misses once; among those that miss, fewer misses
@@ -18,7 +18,9 @@
 
 namespace jointly {
 
-enum class FitnessKind { time, distance, energy };
+enum class FitnessKind { time, distance, energy, speed_error };
+inline constexpr std::array<FitnessKind, 4> kFitnessKinds{FitnessKind::time, FitnessKind::distance, FitnessKind::energy,
+                                                          FitnessKind::speed_error};
 
 inline constexpr double kReachedCap = 1e5;
 inline constexpr double kMissPenalty = 1e8;
@@ -42,7 +44,7 @@ struct Evaluation {
   int episodes = 0;
   int reached = 0;
   MotionMetrics mean;  // every metric, averaged over all episodes
-  std::array<double, 3> fitness_by_kind{};  // the mean score under time, distance and energy
+  std::array<double, kFitnessKinds.size()> fitness_by_kind{};  // the mean score under each kind, in kFitnessKinds' order
 };
 
 // Runs the scenario's episodes for given gains. Thread-safe: evaluate() only reads the evaluator.
@@ -69,8 +71,11 @@ class Evaluator {
   Eigen::VectorXd q0_;
 };
 
+// The metrics of metrics_json(), every key required and every number finite; `where` names the object.
+MotionMetrics metrics_from_json(const Json& j, const std::string& where);
+
 Json metrics_json(const MotionMetrics& m);
-// {"time": f, "distance": f, "energy": f}: the fitness under each kind.
+// {"time": f, "distance": f, "energy": f, "speed_error": f}: the fitness under each kind.
 Json fitness_by_kind_json(const Evaluation& e);
 
 }  // namespace jointly

@@ -6,7 +6,7 @@
 //                                                default: the profile's "urdf", else hrp2
 //   "profile": "path/to/profile.json",          optional
 //   "scenario": "path/to/scenario.json" | {...}, see fitness/scenario.hpp
-//   "fitness": "time" | "distance" | "energy",
+//   "fitness": "time" | "distance" | "energy" | "speed_error",  (speed_error: the scenario needs a "speed")
 //   "optimizer": {"name": "ga", "tournament": 3, "elites": 2, "crossover_rate": 0.9,
 //                 "mutation_rate": 0.3, "mutation_sigma": 0.07, "stall_generations": 0,
 //                 "max_evaluations": 0}

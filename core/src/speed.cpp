@@ -1,0 +1,122 @@
+#include <jointly/core/speed.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace jointly {
+namespace {
+
+// The laws' rates (see speed.hpp): the share of eq. 6's log correction taken per cycle, and the
+// share of the hand's speed from which a distributed agent takes the whole of it.
+constexpr double kCentralDamping = 0.5;
+constexpr double kDistributedRate = 0.5;
+constexpr double kFullShare = 0.05;
+
+// Below this a speed (m/s) is treated as zero: the hand does not move, or is not wanted to.
+constexpr double kStill = 1e-9;
+
+// ln(desired / measured), finite when either is zero: a coefficient's change is bounded anyway.
+double log_speed_ratio(double measured, double desired) {
+  if (measured < kStill && desired < kStill) return 0;
+  const double bound = std::log(kMaxSpeedGain / kMinSpeedGain);
+  return std::clamp(std::log(std::max(desired, kStill) / std::max(measured, kStill)), -bound, bound);
+}
+
+// gain x exp(log_step), the step bounded by kMaxSpeedGainStep, the result by the gain's range.
+double scaled_gain(double gain, double log_step) {
+  const double bound = std::log(kMaxSpeedGainStep);
+  return std::clamp(gain * std::exp(std::clamp(log_step, -bound, bound)), kMinSpeedGain, kMaxSpeedGain);
+}
+
+}  // namespace
+
+std::optional<SpeedProfile::Shape> speed_shape_named(std::string_view name) {
+  if (name == "constant") return SpeedProfile::Shape::constant;
+  if (name == "minimum-jerk") return SpeedProfile::Shape::minimum_jerk;
+  return std::nullopt;
+}
+
+std::optional<SpeedProfile::Mode> speed_mode_named(std::string_view name) {
+  if (name == "central") return SpeedProfile::Mode::central;
+  if (name == "distributed") return SpeedProfile::Mode::distributed;
+  return std::nullopt;
+}
+
+std::string_view speed_shape_name(SpeedProfile::Shape shape) {
+  switch (shape) {
+    case SpeedProfile::Shape::none: return "none";
+    case SpeedProfile::Shape::constant: return "constant";
+    case SpeedProfile::Shape::minimum_jerk: return "minimum-jerk";
+  }
+  return "unknown";
+}
+
+std::string_view speed_mode_name(SpeedProfile::Mode mode) {
+  return mode == SpeedProfile::Mode::central ? "central" : "distributed";
+}
+
+double desired_speed(const SpeedProfile& profile, double t, double path_length) {
+  switch (profile.shape) {
+    case SpeedProfile::Shape::none: return 0;
+    case SpeedProfile::Shape::constant: return profile.speed;
+    case SpeedProfile::Shape::minimum_jerk: {
+      const double tau = t / profile.duration;
+      if (tau < 0 || tau > 1) return 0;
+      const double tau2 = tau * tau;
+      return path_length / profile.duration * 30 * tau2 * (1 - 2 * tau + tau2);
+    }
+  }
+  return 0;
+}
+
+SpeedData make_speed_data(const Model& model) {
+  const auto n = static_cast<std::size_t>(model.size());
+  return {false,
+          SpeedProfile::Mode::central,
+          0,
+          Eigen::VectorXd::Ones(model.size()),
+          Eigen::VectorXd::Zero(model.size()),
+          std::vector<Vec3>(n, Vec3::Zero()),
+          std::vector<double>(n, std::numeric_limits<double>::infinity()),
+          false};
+}
+
+double speed_share(const Vec3& hand_velocity, const Vec3& contribution, double period) {
+  const double speed = hand_velocity.norm();
+  return speed < kStill ? 0.0 : hand_velocity.dot(contribution) / (speed * period);
+}
+
+double central_speed_gain(double gain, double measured, double desired, bool may_raise) {
+  const double log_step = kCentralDamping * log_speed_ratio(measured, desired);
+  return scaled_gain(gain, may_raise ? log_step : std::min(log_step, 0.0));
+}
+
+double agent_speed_gain(double gain, const Vec3& contribution, bool limited, const Vec3& hand_velocity,
+                        double desired, double period) {
+  const double measured = hand_velocity.norm();
+  if (measured < kStill) return gain;  // no direction: no agent can tell its share
+  const double weight = std::clamp(speed_share(hand_velocity, contribution, period) / (measured * kFullShare), 0.0, 1.0);
+  const double log_step = kDistributedRate * log_speed_ratio(measured, desired) * weight;
+  return scaled_gain(gain, limited ? std::min(log_step, 0.0) : log_step);
+}
+
+bool hand_can_speed_up(const SpeedData& speed, const Vec3& hand_velocity, double period) {
+  for (std::size_t i = 0; i < speed.contribution.size(); ++i)
+    if (speed_share(hand_velocity, speed.contribution[i], period) > 0 && !speed.limited(i)) return true;
+  return false;
+}
+
+bool speed_out_of_reach(const SpeedData& speed, const Vec3& hand_velocity, double period) {
+  if (hand_velocity.norm() >= speed.desired) return false;
+  double reachable = 0;
+  for (std::size_t i = 0; i < speed.contribution.size(); ++i) {
+    const double share = speed_share(hand_velocity, speed.contribution[i], period);
+    const double gain = speed.gain[static_cast<Eigen::Index>(i)];
+    if (share > 0) reachable += share * std::min(kMaxSpeedGain / gain, speed.headroom[i]);
+    if (share < 0) reachable += share * kMinSpeedGain / gain;
+  }
+  return reachable < speed.desired;
+}
+
+}  // namespace jointly

@@ -1,0 +1,210 @@
+// Hand speed control (core/speed.hpp): the desired profiles against hand-computed values, HRP-2
+// holding constant hand speeds in central and distributed mode, the distributed law's locality
+// and its derivative against finite differences, and saturation where the speed is out of reach.
+#include <jointly/core/episode.hpp>
+#include <jointly/core/speed.hpp>
+#include <jointly/fitness/metrics.hpp>
+
+#include "support/hrp2_episodes.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace jointly {
+namespace {
+
+using testing::hrp2;
+constexpr double kPeriod = 0.005;
+
+SpeedProfile constant_speed(double v, SpeedProfile::Mode mode) {
+  SpeedProfile p;
+  p.shape = SpeedProfile::Shape::constant;
+  p.mode = mode;
+  p.speed = v;
+  return p;
+}
+
+Task speed_task(const Vec3& target, const SpeedProfile& profile) {
+  Task t = point_task(target);
+  t.speed = profile;
+  return t;
+}
+
+TEST(DesiredSpeed, MinimumJerkCoversThePathAtRestAtBothEnds) {
+  SpeedProfile p;
+  p.shape = SpeedProfile::Shape::minimum_jerk;
+  p.duration = 2.0;
+  const double length = 0.6;
+  // Hand-computed: at mid-course tau = 1/2, 30 (1/4 - 1/4 + 1/16) = 1.875.
+  EXPECT_NEAR(desired_speed(p, 1.0, length), 1.875 * length / 2.0, 1e-12);
+  EXPECT_EQ(desired_speed(p, 0.0, length), 0.0);
+  EXPECT_NEAR(desired_speed(p, 2.0, length), 0.0, 1e-12);
+  EXPECT_EQ(desired_speed(p, 2.5, length), 0.0);
+  // The distance covered is the path's length (Simpson's rule on 2000 intervals: exact for the
+  // quartic up to round-off), and the profile is symmetric.
+  const int n = 2000;
+  double covered = 0;
+  for (int k = 0; k <= n; ++k) {
+    const double w = k == 0 || k == n ? 1 : k % 2 ? 4 : 2;
+    covered += w * desired_speed(p, p.duration * k / n, length);
+  }
+  EXPECT_NEAR(covered * p.duration / n / 3, length, 1e-12);
+  EXPECT_NEAR(desired_speed(p, 0.3, length), desired_speed(p, 1.7, length), 1e-12);
+  EXPECT_EQ(desired_speed(constant_speed(0.1, SpeedProfile::Mode::central), 3.0, length), 0.1);
+}
+
+// The measured speed of every cycle from `after` s on, and the RMS error from 0.2 s (each step's
+// measured speed, recorded by the next cycle, against the desired speed it was taken for).
+struct Tracking {
+  double worst_relative = 0;
+  double rms = 0;
+  int cycles_checked = 0;
+};
+
+Tracking tracking(const Episode& e, double v, double after) {
+  Tracking t;
+  double squares = 0;
+  int samples = 0;
+  for (std::size_t c = 1; c < e.trace.size(); ++c) {
+    const double step_start = (c - 1) * kPeriod;
+    const double measured = e.trace[c].hand_speed;
+    if (step_start >= after - 1e-12) {
+      t.worst_relative = std::max(t.worst_relative, std::abs(measured - v) / v);
+      ++t.cycles_checked;
+    }
+    if (step_start >= kSpeedSettling - 1e-12) {
+      squares += (measured - e.trace[c - 1].desired_speed) * (measured - e.trace[c - 1].desired_speed);
+      ++samples;
+    }
+  }
+  t.rms = samples ? std::sqrt(squares / samples) : 0;
+  return t;
+}
+
+// Targets at least 0.3 m from the start hand, over the workspace in front of HRP-2.
+const std::vector<Vec3> kFarTargets = {{0.25, -0.15, 0.05}, {0.45, -0.2, 0.7}, {0.3, -0.45, 0.35}, {0.15, -0.45, 1.0}};
+
+class HandSpeed : public ::testing::TestWithParam<double> {};
+
+TEST_P(HandSpeed, HeldWithinTenPercentAfterHalfASecondInBothModesDistributedNoWorseThanOneAndAHalfCentral) {
+  const double v = GetParam();
+  double central_rms = 0, distributed_rms = 0;
+  for (const Vec3& target : kFarTargets) {
+    for (auto mode : {SpeedProfile::Mode::central, SpeedProfile::Mode::distributed}) {
+      const std::string what = std::string(speed_mode_name(mode)) + " towards (" + std::to_string(target.x()) + ", " +
+                               std::to_string(target.y()) + ", " + std::to_string(target.z()) + ")";
+      MetricsRecorder recorder(hrp2().robot.model, kPeriod);
+      const Episode e = hrp2().reach(speed_task(target, constant_speed(v, mode)), {},
+                                     [&recorder](const CycleState& s) { recorder.observe(s); });
+      EXPECT_EQ(e.outcome, Outcome::reached) << what;
+      const Tracking t = tracking(e, v, 0.5);
+      EXPECT_GT(t.cycles_checked, 20) << what << ": the target is too close to test the speed";
+      EXPECT_LT(t.worst_relative, 0.10) << what;
+      EXPECT_EQ(e.speed_saturated_cycles, 0) << what;
+      // The metric the fitness uses is this RMS, computed here from the trace.
+      EXPECT_NEAR(recorder.metrics().speed_error, t.rms, 1e-12) << what;
+      (mode == SpeedProfile::Mode::central ? central_rms : distributed_rms) += t.rms * t.rms;
+    }
+  }
+  EXPECT_LE(std::sqrt(distributed_rms), 1.5 * std::sqrt(central_rms))
+      << "distributed " << std::sqrt(distributed_rms / kFarTargets.size()) << " m/s, central "
+      << std::sqrt(central_rms / kFarTargets.size()) << " m/s";
+}
+
+INSTANTIATE_TEST_SUITE_P(ConstantSpeeds, HandSpeed, ::testing::Values(0.05, 0.1, 0.2));
+
+TEST(HandSpeedSaturation, ASpeedBeyondTheJointsIsReportedOutOfReach) {
+  for (auto mode : {SpeedProfile::Mode::central, SpeedProfile::Mode::distributed}) {
+    const Episode e = hrp2().reach(speed_task({0.3, -0.45, 0.35}, constant_speed(20.0, mode)));
+    ASSERT_GT(e.cycles, 10);
+    // The hand is never as fast as asked, and the episode says so on most cycles.
+    for (const CycleRecord& r : e.trace) EXPECT_LT(r.hand_speed, 20.0);
+    EXPECT_GT(e.speed_saturated_cycles, e.cycles / 2) << speed_mode_name(mode) << " of " << e.cycles;
+    // The joints keep their speed limits (the whole step is at most max_speed x period).
+    const Model& model = hrp2().robot.model;
+    for (std::size_t c = 1; c < e.trace.size(); ++c)
+      for (int i = 0; i < model.size(); ++i)
+        ASSERT_LE(std::abs(e.trace[c].q[i] - e.trace[c - 1].q[i]), model.joints[i].max_speed * kPeriod * (1 + 1e-9));
+  }
+}
+
+// A distributed-mode cycle state some way into an episode, ready for adapt_speed().
+struct DistributedState {
+  const Robot& robot = hrp2().robot;
+  Controller controller = stance_controller(robot, hrp2().q0, robot.default_gains);
+  CycleState state = make_cycle_state(robot.model, hrp2().q0);
+  Vec3 target{0.45, -0.2, 0.7};
+
+  explicit DistributedState(int cycles, double speed_gain = 1.0) {
+    state.speed.active = true;
+    state.speed.mode = SpeedProfile::Mode::distributed;
+    state.speed.desired = 0.1;
+    state.speed.gain.setConstant(speed_gain);
+    for (int k = 0; k < cycles; ++k) {
+      sense(robot.model, controller, target, state);
+      adapt_speed(controller, state);
+      step(robot.model, controller, state);
+    }
+    sense(robot.model, controller, target, state);
+  }
+};
+
+TEST(DistributedSpeedLaw, AnAgentsUpdateIgnoresEveryOtherAgentsGainStepAndContribution) {
+  const DistributedState base(30);
+  const int n = base.robot.model.size();
+  CycleState reference = base.state;
+  adapt_speed(base.controller, reference);
+  int moved = 0;
+  for (int i = 0; i < n; ++i) {
+    CycleState other = base.state;
+    for (int j = 0; j < n; ++j) {
+      if (j == i) continue;
+      other.speed.gain[j] *= 3.7;
+      other.speed.contribution[j] = Vec3(0.01 * j, -0.02, 0.003) - 2 * other.speed.contribution[j];
+      other.speed.headroom[j] = other.speed.limited(j) ? 5.0 : 1.0;
+      other.speed.asked[j] += 0.01;
+      other.agents.step[j] += 0.01;
+    }
+    adapt_speed(base.controller, other);
+    EXPECT_EQ(other.speed.gain[i], reference.speed.gain[i]) << base.robot.model.joints[i].name;
+    // Not vacuous: its own contribution does change its update.
+    CycleState own = base.state;
+    own.speed.contribution[i] = 2 * own.speed.contribution[i] + Vec3(0.001, 0.001, 0.001);
+    adapt_speed(base.controller, own);
+    moved += own.speed.gain[i] != reference.speed.gain[i];
+  }
+  EXPECT_GT(moved, 10);
+}
+
+// |v| after one step from `base` with agent i's K_s,i scaled by exp(h): the next sense measures it.
+double hand_speed_after_step(const DistributedState& base, int i, double h) {
+  CycleState s = base.state;
+  s.speed.gain[i] *= std::exp(h);
+  step(base.robot.model, base.controller, s);
+  sense(base.robot.model, base.controller, base.target, s);
+  return s.agents.shared.hand_velocity.norm();
+}
+
+TEST(DistributedSpeedLaw, ShareIsTheDerivativeOfTheHandSpeedInTheLogOfTheAgentsGain) {
+  // Small coefficients keep every step far from its speed limit, where |v| is smooth in K_s,i.
+  const DistributedState base(30, 0.05);
+  CycleState stepped = base.state;
+  step(base.robot.model, base.controller, stepped);
+  for (int i = 0; i < base.robot.model.size(); ++i) ASSERT_FALSE(stepped.speed.limited(i)) << i;
+  sense(base.robot.model, base.controller, base.target, stepped);
+  const Vec3 v = stepped.agents.shared.hand_velocity;
+  constexpr double h = 1e-5;
+  int compared = 0;
+  for (int i = 0; i < base.robot.model.size(); ++i) {
+    const double share = speed_share(v, stepped.speed.contribution[i], kPeriod);
+    const double fd = (hand_speed_after_step(base, i, h) - hand_speed_after_step(base, i, -h)) / (2 * h);
+    // First order in the step: the hand's path bends by O(dq^2) within one step.
+    EXPECT_NEAR(share, fd, 1e-3 * v.norm()) << base.robot.model.joints[i].name;
+    compared += std::abs(fd) > 0.01 * v.norm();
+  }
+  EXPECT_GT(compared, 8);
+}
+
+}  // namespace
+}  // namespace jointly
