@@ -9,8 +9,8 @@ namespace {
 
 // The laws' rates (see speed.hpp): the share of eq. 6's log correction taken per cycle, and the
 // share of the hand's speed from which a distributed agent takes the whole of it.
-constexpr double kCentralDamping = 0.5;
-constexpr double kDistributedRate = 0.5;
+constexpr double kCentralDamping = 1;
+constexpr double kDistributedRate = 1;
 constexpr double kFullShare = 0.05;
 
 // Below this a speed (m/s) is treated as zero: the hand does not move, or is not wanted to.

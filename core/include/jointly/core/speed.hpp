@@ -10,13 +10,14 @@
 // The laws, in the log of the coefficients (a coefficient is a scale: the hand's speed is
 // proportional to it while no limit is hit, so equal ratios are equal corrections):
 //
-//   central      ln K_s += kCentralDamping ln(V_des / |v|)
+//   central      ln K_s += kCentralDamping ln(V_des / |v|), kCentralDamping = 1
 //                Eq. 6 read as an update: |v| is the speed the last K_s produced, so
-//                K_s V_des / |v| is the coefficient that would have produced V_des, and
-//                kCentralDamping = 1 would be eq. 6 itself (deadbeat where |v| is proportional to
-//                K_s). Half of it in the log halves the response to a one-cycle jitter of the
-//                measured speed (the COM objective and the held leg's veto make the hand's step
-//                vary from cycle to cycle) and still takes a tenfold error to 1 % in 7 cycles.
+//                K_s V_des / |v| is the coefficient that would have produced V_des (deadbeat where
+//                |v| is proportional to K_s). A damped update (kCentralDamping = 1/2, meant to halve
+//                the response to the hand's cycle-to-cycle jitter) was measured worse on every
+//                speed and target of tests/speed_test.cpp (RMS error +25 to +55 %): the jitter
+//                comes from the posture (a joint reaching its limit, the held leg's veto), which
+//                a slower law only takes longer to make up for.
 //   distributed  ln K_s,i += kDistributedRate ln(V_des / |v|) clamp(w_i / kFullShare, 0, 1),
 //                w_i = (v / |v|) . c_i / (|v| dt)
 //                Agent i's step, hence its contribution c_i to the hand's displacement, is
@@ -38,7 +39,8 @@
 //                G = 1 minus what the agents below kFullShare leave out, in (0, 1]: the error
 //                shrinks every cycle without changing sign, at nearly central mode's rate when a
 //                few agents carry the motion. Agents that hold the hand back (total share N-) make
-//                G up to 1 + N-; the error still shrinks while kDistributedRate (1 + N-) < 2.
+//                G up to 1 + N-; with kDistributedRate = 1 the error still shrinks while N- < 1,
+//                the agents that hold the hand back less than the net speed.
 //
 // Both laws are bounded: a coefficient changes by at most a factor kMaxSpeedGainStep per cycle
 // and stays within [kMinSpeedGain, kMaxSpeedGain]. A coefficient is not raised while raising it
