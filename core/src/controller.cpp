@@ -85,15 +85,14 @@ void adapt_speed(const Controller& controller, CycleState& state) {
     speed.saturated = false;  // nothing measured yet: the first cycle keeps K_s = 1
     return;
   }
-  speed.saturated = speed_out_of_reach(speed, velocity, controller.period);
+  const SpeedSignal signal = speed_signal(velocity, speed.desired, controller.period);
+  speed.saturated = speed_out_of_reach(speed, signal);
   if (speed.mode == SpeedProfile::Mode::central) {
-    const bool may_raise = hand_can_speed_up(speed, velocity, controller.period);
-    speed.gain.setConstant(central_speed_gain(speed.gain[0], velocity.norm(), speed.desired, may_raise));
+    speed.gain.setConstant(central_speed_gain(speed.gain[0], signal, hand_can_speed_up(speed, signal)));
     return;
   }
   for (Eigen::Index i = 0; i < speed.gain.size(); ++i)
-    speed.gain[i] = agent_speed_gain(speed.gain[i], speed.contribution[i], speed.limited(i), velocity, speed.desired,
-                                     controller.period);
+    speed.gain[i] = agent_speed_gain(speed.gain[i], speed.contribution[i], speed.limited(i), signal);
 }
 
 void step(const Model& model, const Controller& controller, CycleState& state) {

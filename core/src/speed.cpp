@@ -87,31 +87,37 @@ double speed_share(const Vec3& hand_velocity, const Vec3& contribution, double p
   return speed < kStill ? 0.0 : hand_velocity.dot(contribution) / (speed * period);
 }
 
-double central_speed_gain(double gain, double measured, double desired, bool may_raise) {
-  const double log_step = kCentralDamping * log_speed_ratio(measured, desired);
+SpeedSignal speed_signal(const Vec3& hand_velocity, double desired, double period) {
+  const double measured = hand_velocity.norm();
+  return {measured,
+          measured < kStill ? Vec3::Zero() : Vec3(hand_velocity / (measured * measured * period)),
+          log_speed_ratio(measured, desired)};
+}
+
+double central_speed_gain(double gain, const SpeedSignal& signal, bool may_raise) {
+  const double log_step = kCentralDamping * signal.log_ratio;
   return scaled_gain(gain, may_raise ? log_step : std::min(log_step, 0.0));
 }
 
-double agent_speed_gain(double gain, const Vec3& contribution, bool limited, const Vec3& hand_velocity,
-                        double desired, double period) {
-  const double measured = hand_velocity.norm();
-  if (measured < kStill) return gain;  // no direction: no agent can tell its share
-  const double weight = std::clamp(speed_share(hand_velocity, contribution, period) / (measured * kFullShare), 0.0, 1.0);
-  const double log_step = kDistributedRate * log_speed_ratio(measured, desired) * weight;
+double agent_speed_gain(double gain, const Vec3& contribution, bool limited, const SpeedSignal& signal) {
+  // No direction when the hand does not move: no agent can tell its share.
+  const double weight = std::clamp(contribution.dot(signal.per_contribution) / kFullShare, 0.0, 1.0);
+  if (weight == 0) return gain;
+  const double log_step = kDistributedRate * signal.log_ratio * weight;
   return scaled_gain(gain, limited ? std::min(log_step, 0.0) : log_step);
 }
 
-bool hand_can_speed_up(const SpeedData& speed, const Vec3& hand_velocity, double period) {
+bool hand_can_speed_up(const SpeedData& speed, const SpeedSignal& signal) {
   for (std::size_t i = 0; i < speed.contribution.size(); ++i)
-    if (speed_share(hand_velocity, speed.contribution[i], period) > 0 && !speed.limited(i)) return true;
+    if (speed.contribution[i].dot(signal.per_contribution) > 0 && !speed.limited(i)) return true;
   return false;
 }
 
-bool speed_out_of_reach(const SpeedData& speed, const Vec3& hand_velocity, double period) {
-  if (hand_velocity.norm() >= speed.desired) return false;
+bool speed_out_of_reach(const SpeedData& speed, const SpeedSignal& signal) {
+  if (signal.measured >= speed.desired) return false;
   double reachable = 0;
   for (std::size_t i = 0; i < speed.contribution.size(); ++i) {
-    const double share = speed_share(hand_velocity, speed.contribution[i], period);
+    const double share = signal.measured * speed.contribution[i].dot(signal.per_contribution);
     const double gain = speed.gain[static_cast<Eigen::Index>(i)];
     if (share > 0) reachable += share * std::min(kMaxSpeedGain / gain, speed.headroom[i]);
     if (share < 0) reachable += share * kMinSpeedGain / gain;

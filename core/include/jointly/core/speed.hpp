@@ -115,23 +115,33 @@ SpeedData make_speed_data(const Model& model);
 // the hand does not move.
 double speed_share(const Vec3& hand_velocity, const Vec3& contribution, double period);
 
+// What every agent's law reads of the shared hand velocity and desired speed, worked out once per
+// cycle like the direction to the target (share() in agents.hpp): the share fraction
+// w_i = c_i . per_contribution, and ln(V_des / |v|).
+struct SpeedSignal {
+  double measured = 0;             // |v|, m/s
+  Vec3 per_contribution = Vec3::Zero();  // v / (|v|^2 dt); zero when the hand does not move
+  double log_ratio = 0;            // ln(V_des / |v|), bounded
+};
+
+SpeedSignal speed_signal(const Vec3& hand_velocity, double desired, double period);
+
 // Eq. 6 as an update (see the top of this file): K_s after a cycle at hand speed `measured`.
 // `may_raise` false keeps it from growing.
-double central_speed_gain(double gain, double measured, double desired, bool may_raise);
+double central_speed_gain(double gain, const SpeedSignal& signal, bool may_raise);
 
-// Agent i's own update of K_s,i (see the top of this file), from the shared hand velocity and
-// desired speed and its own gain, contribution and limit flag only.
-double agent_speed_gain(double gain, const Vec3& contribution, bool limited, const Vec3& hand_velocity,
-                        double desired, double period);
+// Agent i's own update of K_s,i (see the top of this file), from the shared signal and its own
+// gain, contribution and limit flag only.
+double agent_speed_gain(double gain, const Vec3& contribution, bool limited, const SpeedSignal& signal);
 
 // Whether some agent that moves the hand forward (positive share) could still take a larger step.
-bool hand_can_speed_up(const SpeedData& speed, const Vec3& hand_velocity, double period);
+bool hand_can_speed_up(const SpeedData& speed, const SpeedSignal& signal);
 
 // The hand is slower than desired, and would still be with every coefficient at its bound: to
 // first order, sum_i s_i x (for s_i > 0: how much agent i's step could grow, by its coefficient
 // up to kMaxSpeedGain and its step up to its limits; for s_i < 0: kMinSpeedGain / K_s,i) stays
 // below the desired speed, s_i the agents' shares. A diagnostic over every agent, read by the
 // episode (and by central mode), never by an agent's own law.
-bool speed_out_of_reach(const SpeedData& speed, const Vec3& hand_velocity, double period);
+bool speed_out_of_reach(const SpeedData& speed, const SpeedSignal& signal);
 
 }  // namespace jointly
