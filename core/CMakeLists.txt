@@ -4,6 +4,7 @@ add_library(jointly_core
   src/episode.cpp
   src/hold.cpp
   src/model.cpp
+  src/speed.cpp
   src/support.cpp
   src/task.cpp)
 jointly_public_library(jointly_core core ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -53,7 +53,7 @@ class Hrp2Trajectory : public ::testing::TestWithParam<Trajectory> {};
 
 TEST_P(Hrp2Trajectory, PassesEveryWaypointInOrderWithoutFalling) {
   const Task& task = GetParam().task;
-  const Episode e = hrp2().follow(task);
+  const Episode e = hrp2().reach(task);
   ASSERT_EQ(e.outcome, Outcome::reached) << outcome_name(e.outcome) << " with " << e.final_distance << " m to go, "
                                          << e.waypoints_passed << " of " << task.waypoints.size() << " waypoints passed";
   EXPECT_EQ(e.waypoints_passed, static_cast<int>(task.waypoints.size()));

@@ -20,8 +20,10 @@ namespace {
 
 CycleRecord record_of(const CycleState& s, std::size_t waypoint) {
   const SharedState& sh = s.agents.shared;
+  const SpeedData& sp = s.speed;
   return {s.kinematics.q, sh.hand, sh.com, sh.balance ? sh.support.gamma : 1.0, sh.target_distance,
-          sh.com_distance, sh.support.edge_distance, static_cast<int>(waypoint)};
+          sh.com_distance, sh.support.edge_distance, static_cast<int>(waypoint), sh.hand_velocity.norm(),
+          sp.active ? sp.desired : 0.0, sp.active ? sp.gain : Eigen::VectorXd()};
 }
 
 // beyond[k]: the length of the path from waypoint k through the later ones to the target.
@@ -57,13 +59,22 @@ Episode run_episode(const Model& model, const Controller& controller, const Eige
   Episode e;
   CycleState state = make_cycle_state(model, q0);
   const SharedState& shared = state.agents.shared;
+  state.speed.active = task.speed.shape != SpeedProfile::Shape::none;
+  state.speed.mode = task.speed.mode;
+  // The hand's path, which a minimum-jerk profile spreads over its duration: to the first
+  // waypoint, then through the others.
+  const double speed_path = (world_point(model, state.kinematics, controller.hand) - task.waypoints[0]).norm() + beyond[0];
   e.min_support_margin = std::numeric_limits<double>::infinity();
   double to_go_at_checkpoint = std::numeric_limits<double>::infinity();
   for (e.cycles = 0;; ++e.cycles) {
     sense(model, controller, task.waypoints[active], state);
     if (const std::size_t next = first_not_passed(task, active, shared.hand); next != active) {
       active = next;
-      sense(model, controller, task.waypoints[active], state);  // this cycle's step already heads for it
+      retarget(model, state.kinematics, task.waypoints[active], state.agents);  // this cycle's step already heads for it
+    }
+    if (state.speed.active) {
+      state.speed.desired = desired_speed(task.speed, e.cycles * controller.period, speed_path);
+      adapt_speed(controller, state);
     }
     if (observe) observe(state);
     if (options.record) e.trace.push_back(record_of(state, active));
@@ -90,6 +101,7 @@ Episode run_episode(const Model& model, const Controller& controller, const Eige
       }
       to_go_at_checkpoint = to_go;
     }
+    e.speed_saturated_cycles += state.speed.saturated;
     step(model, controller, state);
     e.vetoed_cycles += state.holds.vetoed;
   }

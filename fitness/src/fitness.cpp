@@ -12,7 +12,8 @@ FitnessKind fitness_kind(const std::string& name, const std::string& where) {
   if (name == "energy") return FitnessKind::energy;
   if (name == "deviation") return FitnessKind::deviation;
   if (name == "chatter") return FitnessKind::chatter;
-  throw InputError(where + ": unknown fitness '" + name + "' (time, distance, energy, deviation or chatter)");
+  if (name == "speed_error") return FitnessKind::speed_error;
+  throw InputError(where + ": unknown fitness '" + name + "' (time, distance, energy, deviation, chatter or speed_error)");
 }
 
 std::string_view fitness_name(FitnessKind kind) {
@@ -22,6 +23,7 @@ std::string_view fitness_name(FitnessKind kind) {
     case FitnessKind::energy: return "energy";
     case FitnessKind::deviation: return "deviation";
     case FitnessKind::chatter: return "chatter";
+    case FitnessKind::speed_error: return "speed_error";
   }
   return "unknown";
 }
@@ -33,6 +35,7 @@ double metric_of(const MotionMetrics& m, FitnessKind kind) {
     case FitnessKind::energy: return m.energy;
     case FitnessKind::deviation: return m.mean_path_deviation;
     case FitnessKind::chatter: return m.chatter;
+    case FitnessKind::speed_error: return m.speed_error;
   }
   return 0;
 }
@@ -74,6 +77,7 @@ void for_each_metric(MotionMetrics& a, const MotionMetrics& b, F f) {
   f(a.mean_path_deviation, b.mean_path_deviation);
   f(a.chatter, b.chatter);
   f(a.chatter_worst_joint, b.chatter_worst_joint);
+  f(a.speed_error, b.speed_error);
 }
 
 }  // namespace
@@ -105,16 +109,17 @@ Json metrics_json(const MotionMetrics& m) {
           {"max_path_deviation_m", m.max_path_deviation},
           {"mean_path_deviation_m", m.mean_path_deviation},
           {"chatter", m.chatter},
-          {"chatter_worst_joint", m.chatter_worst_joint}};
+          {"chatter_worst_joint", m.chatter_worst_joint},
+          {"speed_error_mps", m.speed_error}};
 }
 
 MotionMetrics metrics_from_json(const Json& j, const std::string& where) {
   require_object(j, where, {"time_s", "distance_m", "energy_J", "smoothness", "max_path_deviation_m",
-                            "mean_path_deviation_m", "chatter", "chatter_worst_joint"});
+                            "mean_path_deviation_m", "chatter", "chatter_worst_joint", "speed_error_mps"});
   auto number = [&](const char* key) { return finite_number(required(j, key, where), key_path(where, key)); };
   return {number("time_s"),     number("distance_m"),           number("energy_J"),
           number("smoothness"), number("max_path_deviation_m"), number("mean_path_deviation_m"),
-          number("chatter"),    number("chatter_worst_joint")};
+          number("chatter"),    number("chatter_worst_joint"),  number("speed_error_mps")};
 }
 
 Json fitness_by_kind_json(const Evaluation& e) {

@@ -87,9 +87,22 @@ void MetricsRecorder::observe(const CycleState& state) {
   deviation_.observe(hands_[0]);
   metrics_.max_path_deviation = deviation_.max();
   metrics_.mean_path_deviation = deviation_.mean();
+  observe_speed(state);
   previous_q_ = d.q;
   previous_torque_ = torque_;
   ++cycles_seen_;
+}
+
+void MetricsRecorder::observe_speed(const CycleState& state) {
+  if (!state.speed.active) return;
+  const double step_start = (cycles_seen_ - 1) * period_;  // of the step that the shared velocity measured
+  if (cycles_seen_ > 0 && step_start >= kSpeedSettling - 1e-9 * period_) {
+    const double error = state.agents.shared.hand_velocity.norm() - previous_desired_speed_;
+    speed_error_squares_ += error * error;
+    ++speed_samples_;
+    metrics_.speed_error = std::sqrt(speed_error_squares_ / speed_samples_);
+  }
+  previous_desired_speed_ = state.speed.desired;
 }
 
 }  // namespace jointly

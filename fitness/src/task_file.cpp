@@ -52,16 +52,13 @@ std::vector<Vec3> curve(const Json& json, const std::string& where) {
 
 SpeedProfile::Shape speed_shape(const Json& value, const std::string& where) {
   const std::string name = text(value, where);
-  if (name == "none") return SpeedProfile::Shape::none;
-  if (name == "constant") return SpeedProfile::Shape::constant;
-  if (name == "minimum_jerk") return SpeedProfile::Shape::minimum_jerk;
+  if (const auto shape = speed_shape_named(name)) return *shape;
   throw InputError(where + ": unknown shape '" + name + "' (none, constant or minimum_jerk)");
 }
 
 SpeedProfile::Mode speed_mode(const Json& value, const std::string& where) {
   const std::string name = text(value, where);
-  if (name == "central") return SpeedProfile::Mode::central;
-  if (name == "distributed") return SpeedProfile::Mode::distributed;
+  if (const auto mode = speed_mode_named(name)) return *mode;
   throw InputError(where + ": unknown mode '" + name + "' (central or distributed)");
 }
 
@@ -75,35 +72,27 @@ bool keyed_to_shape(const Json& json, std::string_view key, bool shape_takes_it,
   return false;
 }
 
-SpeedProfile speed(const Json& json, const std::string& where) {
+}  // namespace
+
+SpeedProfile read_speed_profile(const Json& json, const std::string& where) {
   require_object(json, where, {"shape", "mode", "speed", "duration"});
   SpeedProfile p;
   p.shape = speed_shape(required(json, "shape", where), key_path(where, "shape"));
   if (json.contains("mode")) p.mode = speed_mode(json["mode"], key_path(where, "mode"));
   if (keyed_to_shape(json, "speed", p.shape == SpeedProfile::Shape::constant, where))
-    p.speed = number_within(json["speed"], key_path(where, "speed"), kMinTaskSpeed, kMaxLength);
+    p.speed = number_within(json["speed"], key_path(where, "speed"), kMinSpeed, kMaxSpeed);
   if (keyed_to_shape(json, "duration", p.shape == SpeedProfile::Shape::minimum_jerk, where))
-    p.duration = number_within(json["duration"], key_path(where, "duration"), kMinTaskDuration, kMaxTaskDuration);
+    p.duration = number_within(json["duration"], key_path(where, "duration"), kMinDuration, kMaxDuration);
   return p;
 }
 
-std::string_view shape_name(SpeedProfile::Shape shape) {
-  switch (shape) {
-    case SpeedProfile::Shape::none: return "none";
-    case SpeedProfile::Shape::constant: return "constant";
-    case SpeedProfile::Shape::minimum_jerk: return "minimum_jerk";
-  }
-  return "unknown";
-}
-
-Json speed_json(const SpeedProfile& p) {
-  Json j = {{"shape", shape_name(p.shape)}, {"mode", p.mode == SpeedProfile::Mode::central ? "central" : "distributed"}};
+Json speed_profile_json(const SpeedProfile& p) {
+  Json j = {{"shape", speed_shape_name(p.shape)}, {"mode", speed_mode_name(p.mode)}};
   if (p.shape == SpeedProfile::Shape::constant) j["speed"] = p.speed;
   if (p.shape == SpeedProfile::Shape::minimum_jerk) j["duration"] = p.duration;
   return j;
 }
 
-}  // namespace
 
 Task read_task(const Json& json, const std::string& where) {
   require_object(json, where, {"waypoints", "curve", "switch_radius", "speed"});
@@ -113,7 +102,7 @@ Task read_task(const Json& json, const std::string& where) {
   task.waypoints = json.contains("waypoints") ? points(json["waypoints"], key_path(where, "waypoints"))
                                               : curve(json["curve"], key_path(where, "curve"));
   if (json.contains("switch_radius")) task.switch_radius = length(json, "switch_radius", where);
-  if (json.contains("speed")) task.speed = speed(json["speed"], key_path(where, "speed"));
+  if (json.contains("speed")) task.speed = read_speed_profile(json["speed"], key_path(where, "speed"));
   return task;
 }
 
@@ -122,7 +111,7 @@ Task load_task(const std::string& path) { return read_task(read_json_file(path),
 Json task_json(const Task& task) {
   Json waypoints = Json::array();
   for (const Vec3& w : task.waypoints) waypoints.push_back({w.x(), w.y(), w.z()});
-  return {{"waypoints", waypoints}, {"switch_radius", task.switch_radius}, {"speed", speed_json(task.speed)}};
+  return {{"waypoints", waypoints}, {"switch_radius", task.switch_radius}, {"speed", speed_profile_json(task.speed)}};
 }
 
 }  // namespace jointly

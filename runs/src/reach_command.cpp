@@ -16,10 +16,19 @@
 namespace jointly {
 namespace {
 
+// --speed, --speed-profile, --duration, --speed-mode as given (0 / empty: not given).
+struct SpeedOptions {
+  double speed = 0;
+  std::string profile;
+  double duration = 0;
+  std::string mode;
+};
+
 struct ReachCommand {
   RobotOptions robot;
   std::vector<std::string> target;
   std::string task_file;
+  SpeedOptions speed;
   std::string alpha_file;
   std::vector<std::string> failed;
   std::string posture;
@@ -28,28 +37,60 @@ struct ReachCommand {
   bool json = false;
 };
 
-Json summary_json(const Robot& robot, const Task& task, const Episode& e, const MotionMetrics& m) {
-  return {{"robot", robot.model.name},
-          {"target", json_of(task.target())},
-          {"outcome", outcome_name(e.outcome)},
-          {"cycles", e.cycles},
-          {"final_distance", e.final_distance},
-          {"max_foot_slip", e.max_foot_slip},
-          {"max_foot_tilt", e.max_foot_tilt},
-          {"min_support_margin", e.min_support_margin},
-          {"vetoed_cycles", e.vetoed_cycles},
-          {"waypoints", task.waypoints.size()},
-          {"waypoints_passed", e.waypoints_passed},
-          {"max_path_deviation", m.max_path_deviation},
-          {"mean_path_deviation", m.mean_path_deviation},
-          {"chatter", m.chatter},
-          {"chatter_worst_joint", m.chatter_worst_joint}};
+// The profile the speed options ask for; a combination that says nothing sensible is an InputError.
+SpeedProfile speed_profile_of(const SpeedOptions& o) {
+  SpeedProfile p;
+  const std::string profile = o.profile.empty() && o.speed > 0 ? "constant" : o.profile;
+  if (profile.empty()) {
+    if (o.duration > 0) throw InputError("--duration: needs --speed-profile minimum_jerk");
+    if (!o.mode.empty()) throw InputError("--speed-mode " + o.mode + ": needs --speed or --speed-profile");
+    return p;
+  }
+  p.shape = *speed_shape_named(profile);  // the option's check admits these names only
+  if (!o.mode.empty()) p.mode = *speed_mode_named(o.mode);
+  if (p.shape == SpeedProfile::Shape::constant) {
+    if (o.speed == 0) throw InputError("--speed-profile constant: needs --speed V");
+    if (o.duration > 0) throw InputError("--duration: not used by --speed-profile constant");
+    p.speed = o.speed;
+  } else {
+    if (o.duration == 0) throw InputError("--speed-profile minimum_jerk: needs --duration T");
+    if (o.speed > 0) throw InputError("--speed: not used by --speed-profile minimum_jerk");
+    p.duration = o.duration;
+  }
+  return p;
 }
 
-// --target X Y Z or --task FILE: exactly one.
+Json summary_json(const Robot& robot, const Task& task, const Episode& e, const MotionMetrics& m) {
+  Json j = {{"robot", robot.model.name},
+            {"target", json_of(task.target())},
+            {"outcome", outcome_name(e.outcome)},
+            {"cycles", e.cycles},
+            {"final_distance", e.final_distance},
+            {"max_foot_slip", e.max_foot_slip},
+            {"max_foot_tilt", e.max_foot_tilt},
+            {"min_support_margin", e.min_support_margin},
+            {"vetoed_cycles", e.vetoed_cycles},
+            {"waypoints", task.waypoints.size()},
+            {"waypoints_passed", e.waypoints_passed},
+            {"max_path_deviation", m.max_path_deviation},
+            {"mean_path_deviation", m.mean_path_deviation},
+            {"chatter", m.chatter},
+            {"chatter_worst_joint", m.chatter_worst_joint}};
+  if (task.speed.shape != SpeedProfile::Shape::none) {
+    j["speed"] = speed_profile_json(task.speed);
+    j["speed_rms_error"] = m.speed_error;
+    j["speed_saturated_cycles"] = e.speed_saturated_cycles;
+  }
+  return j;
+}
+
+// --target X Y Z or --task FILE: exactly one; the speed options, when they give a profile, over
+// the task's.
 Task task_of(const ReachCommand& c) {
   if (c.target.empty() == c.task_file.empty()) throw InputError("reach: give one of --target X Y Z and --task FILE");
-  return c.task_file.empty() ? point_task(parse_point(c.target, "--target")) : load_task(c.task_file);
+  Task task = c.task_file.empty() ? point_task(parse_point(c.target, "--target")) : load_task(c.task_file);
+  if (const SpeedProfile p = speed_profile_of(c.speed); p.shape != SpeedProfile::Shape::none) task.speed = p;
+  return task;
 }
 
 // The skeleton for pictures: the root body, then each joint's body, with its parent's index.
@@ -62,7 +103,7 @@ Json skeleton_json(const Model& model) {
   return {{"bodies", names}, {"parents", parents}};
 }
 
-Json trace_json(const Robot& robot, const Episode& e) {
+Json trace_json(const Robot& robot, const Episode& e, SpeedProfile::Mode speed_mode) {
   const Model& model = robot.model;
   Json joints = Json::array();
   for (const JointModel& j : model.joints) joints.push_back(j.name);
@@ -73,15 +114,25 @@ Json trace_json(const Robot& robot, const Episode& e) {
     forward_kinematics(model, data);
     Json bodies = Json::array({json_of(model.world_from_root.translation)});
     for (const Frame& f : data.world_from_body) bodies.push_back(json_of(f.translation));
-    cycles.push_back({{"q", std::vector<double>(r.q.data(), r.q.data() + r.q.size())},
-                      {"hand", json_of(r.hand)},
-                      {"com", json_of(r.com)},
-                      {"gamma", r.gamma},
-                      {"target_distance", r.target_distance},
-                      {"com_distance", r.com_distance},
-                      {"support_margin", r.support_margin},
-                      {"waypoint", r.waypoint},
-                      {"bodies", bodies}});
+    Json cycle = {{"q", std::vector<double>(r.q.data(), r.q.data() + r.q.size())},
+                  {"hand", json_of(r.hand)},
+                  {"com", json_of(r.com)},
+                  {"gamma", r.gamma},
+                  {"target_distance", r.target_distance},
+                  {"com_distance", r.com_distance},
+                  {"support_margin", r.support_margin},
+                  {"waypoint", r.waypoint},
+                  {"hand_speed", r.hand_speed},
+                  {"bodies", bodies}};
+    if (r.speed_gain.size() > 0) {
+      cycle["desired_speed"] = r.desired_speed;
+      // Central mode: the one K_s; distributed: every agent's K_s,i, in the joints' order.
+      if (speed_mode == SpeedProfile::Mode::central)
+        cycle["speed_gain"] = r.speed_gain[0];
+      else
+        cycle["speed_gains"] = std::vector<double>(r.speed_gain.data(), r.speed_gain.data() + r.speed_gain.size());
+    }
+    cycles.push_back(cycle);
   }
   return {{"joints", joints}, {"skeleton", skeleton_json(model)}, {"trace", cycles}};
 }
@@ -107,7 +158,7 @@ void run(ReachCommand c) {
     full["support_polygon"] = Json::array();
     for (const Vec2& v : controller.support.vertices) full["support_polygon"].push_back({v.x(), v.y()});
     if (!controller.support.empty()) full["support_centre"] = {controller.support.centre.x(), controller.support.centre.y()};
-    full.update(trace_json(robot, e));
+    full.update(trace_json(robot, e, task.speed.mode));
     write_json_atomically(c.out_file, full);
   }
   if (c.json) {
@@ -123,6 +174,9 @@ void run(ReachCommand c) {
   if (task.waypoints.size() > 1)
     std::cout << "waypoints passed " << e.waypoints_passed << " of " << task.waypoints.size() << ", path deviation mean "
               << m.mean_path_deviation << " m, max " << m.max_path_deviation << " m\n";
+  if (task.speed.shape != SpeedProfile::Shape::none)
+    std::cout << "hand speed: RMS error " << m.speed_error << " m/s after " << kSpeedSettling
+              << " s; out of reach in " << e.speed_saturated_cycles << " cycles\n";
 }
 
 }  // namespace
@@ -139,6 +193,14 @@ void add_reach_command(CLI::App& app) {
   cmd->add_option("--max-cycles", options->episode.max_cycles, "cycle limit")->capture_default_str()->check(integer_from(1, kMaxCycles));
   cmd->add_option("--tolerance", options->episode.tolerance, "reached below this distance (m)")
       ->capture_default_str()->check(number_from(kMinTolerance, kMaxLength));
+  cmd->add_option("--speed", options->speed.speed, "hand speed (m/s): a constant speed profile")
+      ->check(number_from(kMinSpeed, kMaxSpeed));
+  cmd->add_option("--speed-profile", options->speed.profile, "constant (with --speed) or minimum_jerk (with --duration)")
+      ->check(CLI::IsMember({"constant", "minimum_jerk"}));
+  cmd->add_option("--duration", options->speed.duration, "minimum_jerk profile: time to the target (s)")
+      ->check(number_from(kMinDuration, kMaxDuration));
+  cmd->add_option("--speed-mode", options->speed.mode, "speed control: central (eq. 6, one K_s) or distributed (every agent its own)")
+      ->check(CLI::IsMember({"central", "distributed"}));
   cmd->add_option("--out", options->out_file, "write the recorded episode (JSON)");
   cmd->add_flag("--json", options->json, "print the summary as JSON");
   cmd->callback([options] { run(*options); });

@@ -34,6 +34,11 @@ struct CycleRecord {
   double com_distance = 0;
   double support_margin = 0;  // D1
   int waypoint = 0;           // the active waypoint: the task's first not yet passed
+  double hand_speed = 0;      // m/s, over the step before this cycle
+  // Under speed control: the desired speed for this cycle's step and the coefficients it is
+  // taken with (K_s,i; in central mode all equal K_s). Empty without speed control.
+  double desired_speed = 0;
+  Eigen::VectorXd speed_gain;
 };
 
 struct Episode {
@@ -48,6 +53,7 @@ struct Episode {
   double max_foot_tilt = 0;       // rad, the same for its orientation
   double min_support_margin = 0;  // m, smallest D1 seen (0 without a support polygon)
   int vetoed_cycles = 0;          // cycles in which a held leg could not follow the whole step
+  int speed_saturated_cycles = 0; // under speed control: cycles in which the desired speed was out of reach
   std::vector<CycleRecord> trace;
 };
 
@@ -56,11 +62,13 @@ struct Episode {
 using CycleObserver = std::function<void(const CycleState&)>;
 
 // The agents are attracted by the task's first waypoint not yet passed, the one CycleState's
-// shared target holds; the observer sees the state once the cycle's switch is made.
+// shared target holds, at the task's speed profile (a minimum-jerk profile spreads the path from
+// the start hand through the waypoints over its duration); the observer sees the state once the
+// cycle's switch is made.
 Episode run_episode(const Model& model, const Controller& controller, const Eigen::VectorXd& q0,
                     const Task& task, const EpisodeOptions& options = {},
                     const CycleObserver& observe = nullptr);
-// The point target: run_episode(point_task(target)).
+// The point target: run_episode(point_task(target)), no speed control.
 Episode run_episode(const Model& model, const Controller& controller, const Eigen::VectorXd& q0,
                     const Vec3& target, const EpisodeOptions& options = {},
                     const CycleObserver& observe = nullptr);

@@ -1,8 +1,8 @@
 // Fitness of a set of gains on a scenario (lower is better).
 //
 // Each episode scores its metric (time in s, hand distance in m, energy in J, deviation, the mean
-// path deviation in m, or chatter in joint reversals per second) when the hand
-// reached the target, capped at kReachedCap; an episode that did not reach (fell, stalled, hit
+// path deviation in m, chatter in joint reversals per second, or the speed tracking error in m/s)
+// when the hand reached the target, capped at kReachedCap; an episode that did not reach (fell, stalled, hit
 // the cycle limit) scores kMissPenalty + kMissPerMetre x its final distance in m. The fitness is
 // the mean score over the scenario's episodes, so with up to 1000 episodes any candidate that
 // reaches everywhere beats any candidate that misses once; among those that miss, fewer misses
@@ -19,9 +19,9 @@
 
 namespace jointly {
 
-enum class FitnessKind { time, distance, energy, deviation, chatter };
-inline constexpr std::array kFitnessKinds = {FitnessKind::time, FitnessKind::distance, FitnessKind::energy,
-                                             FitnessKind::deviation, FitnessKind::chatter};
+enum class FitnessKind { time, distance, energy, deviation, chatter, speed_error };
+inline constexpr std::array kFitnessKinds = {FitnessKind::time,      FitnessKind::distance, FitnessKind::energy,
+                                             FitnessKind::deviation, FitnessKind::chatter,  FitnessKind::speed_error};
 
 inline constexpr double kReachedCap = 1e5;
 inline constexpr double kMissPenalty = 1e8;
@@ -74,9 +74,10 @@ class Evaluator {
 };
 
 Json metrics_json(const MotionMetrics& m);
-// The inverse of metrics_json; every number finite, `where` names the object.
+// The inverse of metrics_json: every key required, every number finite; `where` names the object.
 MotionMetrics metrics_from_json(const Json& j, const std::string& where);
-// {"time": f, "distance": f, "energy": f, "deviation": f, "chatter": f}: the fitness under each kind.
+// {"time": f, "distance": f, "energy": f, "deviation": f, "chatter": f, "speed_error": f}: the
+// fitness under each kind.
 Json fitness_by_kind_json(const Evaluation& e);
 
 }  // namespace jointly

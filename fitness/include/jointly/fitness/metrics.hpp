@@ -21,6 +21,10 @@
 //                    smoothly, counts once too, and in a 0.1 s episode that alone reads as 10 per
 //                    second. Each joint's count is divided by the episode's time.
 //   chatter_worst_joint  1/s  the same for the joint that reverses most
+//   speed_error m/s  under speed control (core/speed.hpp), the RMS of the measured minus the desired
+//                    hand speed over the steps that start kSpeedSettling s or more into the episode
+//                    (each step's measured speed against the desired speed it was taken for);
+//                    0 without speed control or before any such step
 #pragma once
 
 #include <jointly/core/episode.hpp>
@@ -39,9 +43,11 @@ struct MotionMetrics {
   double mean_path_deviation = 0;
   double chatter = 0;
   double chatter_worst_joint = 0;
+  double speed_error = 0;
 };
 
 inline constexpr double kChatterStep = 1e-4;  // rad (or m) per cycle: smaller steps are not chatter
+inline constexpr double kSpeedSettling = 0.2;  // s: the speed error leaves out the start
 
 inline constexpr double kGravity = 9.81;  // m/s^2, along -z of the world frame
 
@@ -83,6 +89,11 @@ class MetricsRecorder {
   Vec3 hands_[4];  // the last four hand positions, newest first
   Eigen::VectorXd last_significant_step_;  // per joint, 0 before the first
   Eigen::VectorXd reversals_;
+  double previous_desired_speed_ = 0;
+  double speed_error_squares_ = 0;
+  int speed_samples_ = 0;
+
+  void observe_speed(const CycleState& state);
 };
 
 // The positive work a constant force does to take a body of `mass` from velocity v1 to v2.

@@ -23,13 +23,16 @@ namespace jointly {
 
 constexpr std::size_t kMaxTaskWaypoints = 10000;
 constexpr double kMinTaskLength = 1e-9;    // m: switch radius, spacing, radius, normal
-constexpr double kMinTaskSpeed = 1e-9;     // m/s
-constexpr double kMinTaskDuration = 1e-9;  // s
-constexpr double kMaxTaskDuration = 1e6;   // s
+constexpr double kMinSpeed = 1e-6, kMaxSpeed = 100;        // m/s, here and for reach's --speed
+constexpr double kMinDuration = 1e-3, kMaxDuration = 1e4;  // s, here and for reach's --duration
 
 Task read_task(const Json& json, const std::string& where);
 Task load_task(const std::string& path);
 // The task with its waypoints as sampled: reads back to the same task.
 Json task_json(const Task& task);
+// A task's (or a scenario's) "speed": {"shape": "none" | "constant" | "minimum_jerk",
+// "speed": m/s (constant only), "duration": s (minimum_jerk only), "mode": "central" | "distributed"}.
+SpeedProfile read_speed_profile(const Json& json, const std::string& where);
+Json speed_profile_json(const SpeedProfile& profile);
 
 }  // namespace jointly
