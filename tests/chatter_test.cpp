@@ -1,6 +1,7 @@
 // Smooth motion: an agent whose fixed gain overshoots its minimum damps itself out (a hand-made
 // pendulum), the locked-shoulder episode of issue 6 no longer oscillates, and the default gains on
 // the preset scenarios stay within the chatter measured when the damping came in.
+#include "support/hinge_model.hpp"
 #include "support/hrp2_episodes.hpp"
 
 #include <jointly/fitness/fitness.hpp>
@@ -15,19 +16,7 @@ namespace {
 
 // One hinge about z at the origin, the hand 0.5 m along x; no support polygon, so the target is
 // the only objective.
-Model arm() {
-  Model m;
-  m.name = "arm";
-  JointModel j;
-  j.name = "hinge";
-  j.axis = Vec3::UnitZ();
-  j.lower = -3;
-  j.upper = 3;
-  m.joints.push_back(j);
-  m.bodies.push_back({1.0, Vec3(0.25, 0, 0)});
-  finalize_model(m);
-  return m;
-}
+Model arm() { return testing::one_hinge("arm", Vec3::UnitZ(), 1.0, Vec3(0.25, 0, 0)); }
 
 TEST(Chatter, AnAgentWhoseGainOvershootsDampsItselfOut) {
   const Model model = arm();

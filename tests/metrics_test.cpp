@@ -1,4 +1,6 @@
 // The motion metrics on a hand-computed case: a single pendulum turned at constant speed.
+#include "support/hinge_model.hpp"
+
 #include <jointly/core/controller.hpp>
 #include <jointly/fitness/fitness.hpp>
 #include <jointly/fitness/metrics.hpp>
@@ -14,19 +16,7 @@ constexpr double kMass = 2.0, kLength = 0.5, kPeriod = 0.005;
 
 // One revolute joint about y at the origin; a point mass kLength along x from it. Turning by +q
 // lowers the mass: z = -L sin q.
-Model pendulum() {
-  Model m;
-  m.name = "pendulum";
-  JointModel j;
-  j.name = "hinge";
-  j.axis = Vec3::UnitY();
-  j.lower = -3;
-  j.upper = 3;
-  m.joints.push_back(j);
-  m.bodies.push_back({kMass, Vec3(kLength, 0, 0)});
-  finalize_model(m);
-  return m;
-}
+Model pendulum() { return testing::one_hinge("pendulum", Vec3::UnitY(), kMass, Vec3(kLength, 0, 0)); }
 
 // Feeds the recorder the states of a motion through the given joint angles.
 MotionMetrics measure(const Model& model, const std::vector<double>& angles) {
