@@ -5,6 +5,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include <sstream>
+
 namespace jointly {
 namespace {
 
@@ -96,6 +98,19 @@ TEST_F(SpeedCli, EvolveForTheSpeedErrorEndToEnd) {
   EXPECT_GT(fitness, 0.0);
   EXPECT_LT(fitness, 0.05);  // reached, and m/s: far below a miss's 1e8
   EXPECT_EQ(alpha["config"]["scenario"]["speed"]["speed"], 0.2);
+  // compare reports the champion's speed error in its JSON and its CSV's last column.
+  const std::string scenario = file("s.json", alpha["config"]["scenario"].dump());
+  const CliResult compared = run("compare " + (dir / "run" / "alpha.json").string() + " --scenario " + scenario +
+                                 " --out " + (dir / "cmp").string());
+  ASSERT_EQ(compared.status, 0) << compared.err;
+  const auto table = nlohmann::json::parse(slurp(dir / "cmp.json"));
+  EXPECT_EQ(table["rows"][0]["metrics"]["speed_error_mps"].get<double>(), fitness);
+  std::istringstream csv(slurp(dir / "cmp.csv"));
+  std::string header, row;
+  std::getline(csv, header);
+  std::getline(csv, row);
+  ASSERT_EQ(header.substr(header.rfind(',') + 1), "speed_error_mps");
+  EXPECT_NEAR(std::stod(row.substr(row.rfind(',') + 1)), fitness, 1e-9 * fitness);
 }
 
 }  // namespace

@@ -53,14 +53,14 @@ std::string csv(const std::vector<Row>& rows) {
   s << "name,episodes,reached";
   for (FitnessKind k : kFitnessKinds) s << ",fitness_" << fitness_name(k);
   s << ",time_s,distance_m,energy_J,smoothness,max_path_deviation_m,mean_path_deviation_m,chatter,chatter_worst_joint,"
-       "largest_chatter,largest_chatter_worst_joint\n";
+       "largest_chatter,largest_chatter_worst_joint,speed_error_mps\n";
   for (const Row& r : rows) {
     const Evaluation& e = r.evaluation;
     s << r.name << ',' << e.episodes << ',' << e.reached;
     for (double f : e.fitness_by_kind) s << ',' << f;
     s << ',' << e.mean.time << ',' << e.mean.distance << ',' << e.mean.energy << ',' << e.mean.smoothness << ','
       << e.mean.max_path_deviation << ',' << e.mean.mean_path_deviation << ',' << e.mean.chatter << ',' << e.mean.chatter_worst_joint << ',' << e.largest.chatter << ','
-      << e.largest.chatter_worst_joint << '\n';
+      << e.largest.chatter_worst_joint << ',' << e.mean.speed_error << '\n';
   }
   return s.str();
 }
