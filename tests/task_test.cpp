@@ -174,9 +174,7 @@ TEST(TaskEpisode, TheStallDetectorWatchesTheDistanceStillToGoNotTheActiveWaypoin
   EpisodeOptions options;
   options.record = true;
   options.stall_cycles = 10;
-  const Robot& robot = hrp2().robot;
-  const Controller c = stance_controller(robot, hrp2().q0, robot.default_gains, {});
-  const Episode e = run_episode(robot.model, c, hrp2().q0, task, options);
+  const Episode e = hrp2().run(task, options);
   ASSERT_EQ(e.outcome, Outcome::reached) << outcome_name(e.outcome) << " after " << e.cycles << " cycles";
   bool active_distance_would_stall = false;
   for (std::size_t k = 20; k < e.trace.size(); k += 10)
@@ -192,9 +190,7 @@ TEST(TaskEpisode, FinalDistanceIsThePathStillToGo) {
   EpisodeOptions options;
   options.record = true;
   options.max_cycles = 5;
-  const Robot& robot = hrp2().robot;
-  const Controller c = stance_controller(robot, hrp2().q0, robot.default_gains, {});
-  const Episode e = run_episode(robot.model, c, hrp2().q0, task, options);
+  const Episode e = hrp2().run(task, options);
   ASSERT_EQ(e.outcome, Outcome::cycle_limit);
   const CycleRecord& last = e.trace.back();
   double rest = 0;

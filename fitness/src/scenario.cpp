@@ -66,11 +66,9 @@ Scenario read_scenario(const Json& json, const std::string& where) {
 Scenario load_scenario(const std::string& path) { return read_scenario(read_json_file(path), path); }
 
 Json scenario_json(const Scenario& s) {
-  Json targets = Json::array();
-  for (const Vec3& t : s.targets) targets.push_back({t.x(), t.y(), t.z()});
   Json j = {{"name", s.name}, {"failure_sets", s.failure_sets}, {"max_cycles", s.episode.max_cycles},
             {"tolerance", s.episode.tolerance}};
-  if (!s.targets.empty()) j["targets"] = targets;
+  if (!s.targets.empty()) j["targets"] = points_json(s.targets);
   if (!s.tasks.empty()) {
     j["tasks"] = Json::array();
     for (const Task& t : s.tasks) j["tasks"].push_back(task_json(t));

@@ -109,9 +109,7 @@ Task read_task(const Json& json, const std::string& where) {
 Task load_task(const std::string& path) { return read_task(read_json_file(path), path); }
 
 Json task_json(const Task& task) {
-  Json waypoints = Json::array();
-  for (const Vec3& w : task.waypoints) waypoints.push_back({w.x(), w.y(), w.z()});
-  return {{"waypoints", waypoints}, {"switch_radius", task.switch_radius}, {"speed", speed_profile_json(task.speed)}};
+  return {{"waypoints", points_json(task.waypoints)}, {"switch_radius", task.switch_radius}, {"speed", speed_profile_json(task.speed)}};
 }
 
 }  // namespace jointly

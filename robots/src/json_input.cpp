@@ -120,6 +120,12 @@ Vec3 vec3(const Json& value, const std::string& where) {
   return v;
 }
 
+Json points_json(const std::vector<Vec3>& points) {
+  Json list = Json::array();
+  for (const Vec3& p : points) list.push_back({p.x(), p.y(), p.z()});
+  return list;
+}
+
 long long integer_within(const Json& value, const std::string& where, long long minimum, long long maximum) {
   if (!value.is_number_integer()) throw InputError(where + ": expected an integer, got " + shown(value));
   // An unsigned value beyond long long is above any maximum; the others are read at full width.

@@ -16,11 +16,16 @@ struct Hrp2Stance {
 
   int joint(const std::string& name) const { return robot.model.joint_index(name); }
 
-  Episode reach(const Task& task, const std::vector<int>& failed = {}, const CycleObserver& observe = nullptr) const {
+  // An episode with these options; reach() records it with the default options.
+  Episode run(const Task& task, EpisodeOptions options, const std::vector<int>& failed = {},
+              const CycleObserver& observe = nullptr) const {
     const Controller c = stance_controller(robot, q0, robot.default_gains, failed);
+    return run_episode(robot.model, c, q0, task, options, observe);
+  }
+  Episode reach(const Task& task, const std::vector<int>& failed = {}, const CycleObserver& observe = nullptr) const {
     EpisodeOptions options;
     options.record = true;
-    return run_episode(robot.model, c, q0, task, options, observe);
+    return run(task, options, failed, observe);
   }
   Episode reach(const Vec3& target, const std::vector<int>& failed = {}) const {
     return reach(point_task(target), failed);

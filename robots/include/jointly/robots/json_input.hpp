@@ -18,6 +18,7 @@
 #include <string>
 #include <string_view>
 #include <utility>
+#include <vector>
 
 namespace jointly {
 
@@ -54,6 +55,7 @@ double finite_number(const Json& value, const std::string& where);
 double number_within(const Json& value, const std::string& where, double low, double high);
 std::string text(const Json& value, const std::string& where);
 Vec3 vec3(const Json& value, const std::string& where);  // a point: each coordinate within +-kMaxLength
+Json points_json(const std::vector<Vec3>& points);       // [[x, y, z], ...], what vec3 reads back
 // [low, high], low < high, both within [minimum, maximum].
 Vec2 interval(const Json& value, const std::string& where, double minimum = -kMaxLength, double maximum = kMaxLength);
 // An integer within [minimum, maximum], read at full width (a fraction or an out-of-range value
