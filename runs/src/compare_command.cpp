@@ -70,7 +70,7 @@ void print_table(const std::string& scenario, const std::vector<Row>& rows) {
   std::cout << std::left << std::setw(28) << "gains" << std::right << std::setw(9) << "reached" << std::setw(12)
             << "f_time" << std::setw(12) << "f_dist" << std::setw(12) << "f_energy" << std::setw(9) << "time s"
             << std::setw(9) << "dist m" << std::setw(10) << "energy J" << std::setw(12) << "jerk^2" << std::setw(10)
-            << "dev mm" << std::setw(10) << "chatter" << std::setw(12) << "worst jt" << "\n";  // mean chatter; the worst joint of the worst episode
+            << "dev mm" << std::setw(10) << "chatter" << std::setw(12) << "worst jt" << std::setw(12) << "v err mm/s" << "\n";  // mean chatter; the worst joint of the worst episode
   for (const Row& r : rows) {
     const Evaluation& e = r.evaluation;
     std::cout << std::left << std::setw(28) << r.name << std::right << std::setw(6) << e.reached << "/" << std::setw(2)
@@ -80,7 +80,8 @@ void print_table(const std::string& scenario, const std::vector<Row>& rows) {
               << std::setw(10) << e.mean.energy << std::scientific << std::setprecision(2) << std::setw(12)
               << e.mean.smoothness << std::fixed << std::setprecision(1) << std::setw(10)
               << 1000 * e.mean.mean_path_deviation << std::setprecision(2) << std::setw(10) << e.mean.chatter
-              << std::setw(12) << e.largest.chatter_worst_joint << std::defaultfloat << "\n";
+              << std::setw(12) << e.largest.chatter_worst_joint << std::setprecision(1) << std::setw(12)
+              << 1000 * e.mean.speed_error << std::defaultfloat << "\n";
   }
 }
 
