@@ -55,6 +55,18 @@ find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(URDFDOM REQUIRED IMPORTED_TARGET urdfdom)
+# Open MPI for evolution across machines (`jointly evolve --islands`): built wherever MPI is found,
+# unless JOINTLY_MPI=OFF; without it every run is one island.
+set(JOINTLY_MPI AUTO CACHE STRING "Build the island model on MPI: AUTO (where found), ON or OFF")
+set(jointly_with_mpi OFF)
+if(NOT JOINTLY_MPI STREQUAL "OFF")
+  find_package(MPI COMPONENTS CXX)
+  if(MPI_CXX_FOUND)
+    set(jointly_with_mpi ON)
+  elseif(JOINTLY_MPI STREQUAL "ON")
+    message(FATAL_ERROR "JOINTLY_MPI=ON but MPI was not found (scripts/setup installs libopenmpi-dev)")
+  endif()
+endif()
 
 include(cmake/Embed.cmake)
 include(cmake/Package.cmake)

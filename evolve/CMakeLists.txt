@@ -1,3 +1,7 @@
-add_library(jointly_evolve src/ga.cpp src/nlopt_optimizer.cpp src/problem.cpp)
+add_library(jointly_evolve src/ga.cpp src/island_network.cpp src/nlopt_optimizer.cpp src/problem.cpp)
 jointly_public_library(jointly_evolve evolve ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(jointly_evolve PUBLIC jointly_fitness TBB::tbb PRIVATE ${jointly_nlopt})
+if(jointly_with_mpi)
+  target_link_libraries(jointly_evolve PRIVATE MPI::MPI_CXX)
+  set_source_files_properties(src/island_network.cpp PROPERTIES COMPILE_DEFINITIONS JOINTLY_HAVE_MPI)
+endif()

@@ -22,3 +22,19 @@ else()
   add_test(NAME viewer_in_chromium COMMAND sh -c "echo 'skipped: node not found (scripts/setup installs it)'; exit 77")
 endif()
 set_tests_properties(viewer_in_chromium PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)
+
+# The island model on two MPI ranks of this machine (tests/mpi/): mpirun oversubscribes the two
+# cores, and may run as root where CI does. Without MPI the entry says it is skipped.
+if(jointly_with_mpi)
+  file(GLOB mpi_test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/mpi/*.cpp)
+  add_executable(jointly_island_tests ${mpi_test_sources})
+  target_link_libraries(jointly_island_tests PRIVATE jointly_runs GTest::gtest)
+  target_compile_definitions(jointly_island_tests PRIVATE JOINTLY_CONFIGS="${CMAKE_SOURCE_DIR}/runs/configs")
+  find_program(JOINTLY_MPIRUN NAMES mpirun mpiexec REQUIRED)
+  add_test(NAME islands_on_two_ranks COMMAND ${JOINTLY_MPIRUN} -n 2 --oversubscribe $<TARGET_FILE:jointly_island_tests>)
+  set_tests_properties(islands_on_two_ranks PROPERTIES TIMEOUT 300
+    ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
+else()
+  add_test(NAME islands_on_two_ranks COMMAND sh -c "echo 'skipped: built without MPI (scripts/setup installs libopenmpi-dev)'; exit 77")
+  set_tests_properties(islands_on_two_ranks PROPERTIES SKIP_RETURN_CODE 77)
+endif()
