@@ -1,4 +1,4 @@
-add_library(jointly_evolve src/ga.cpp src/island_network.cpp src/nlopt_optimizer.cpp src/problem.cpp)
+add_library(jointly_evolve src/ga.cpp src/island_network.cpp src/islands.cpp src/nlopt_optimizer.cpp src/problem.cpp)
 jointly_public_library(jointly_evolve evolve ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(jointly_evolve PUBLIC jointly_fitness TBB::tbb PRIVATE ${jointly_nlopt})
 if(jointly_with_mpi)
