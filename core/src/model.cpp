@@ -75,6 +75,7 @@ Data make_data(const Model& model) {
   data.cos_q = Eigen::VectorXd::Ones(n);
   data.sin_q = Eigen::VectorXd::Zero(n);
   data.world_from_body.resize(n);
+  data.incremental_moves.assign(n, 0);
   return data;
 }
 
@@ -83,8 +84,22 @@ void set_configuration(const Model& model, Data& data, const Eigen::VectorXd& q)
   for (int i = 0; i < model.size(); ++i) {
     data.cos_q[i] = std::cos(q[i]);
     data.sin_q[i] = std::sin(q[i]);
+    data.incremental_moves[i] = 0;
   }
 }
+
+namespace {
+
+// Joint i's cosine and sine after one more incremental update: exact again every
+// kIncrementalMoves updates.
+void count_incremental_move(Data& data, int i) {
+  if (++data.incremental_moves[i] < kIncrementalMoves) return;
+  data.incremental_moves[i] = 0;
+  data.cos_q[i] = std::cos(data.q[i]);
+  data.sin_q[i] = std::sin(data.q[i]);
+}
+
+}  // namespace
 
 void move_joint(const Model& model, Data& data, int i, double dq) {
   data.q[i] += dq;
@@ -94,6 +109,7 @@ void move_joint(const Model& model, Data& data, int i, double dq) {
   if (std::abs(dq) > 0.1) {
     data.cos_q[i] = std::cos(data.q[i]);
     data.sin_q[i] = std::sin(data.q[i]);
+    data.incremental_moves[i] = 0;
     return;
   }
   const double d2 = dq * dq;
@@ -104,6 +120,30 @@ void move_joint(const Model& model, Data& data, int i, double dq) {
   const double renorm = 1.5 - 0.5 * (nc * nc + ns * ns);  // one Newton step back to the unit circle
   data.cos_q[i] = nc * renorm;
   data.sin_q[i] = ns * renorm;
+  count_incremental_move(data, i);
+}
+
+namespace {
+
+// The angle of the unit pair (cos, sin), in (-pi, pi]. The held leg's closure turns its joints by
+// corrections of the order of the step squared, where the series of asin is exact to double
+// precision at a tenth of atan2's cost.
+double angle_of(double cos, double sin) {
+  if (cos > 0 && std::abs(sin) < 0.02) {
+    const double s2 = sin * sin;
+    return sin * (1 + s2 * (1.0 / 6 + s2 * (3.0 / 40 + s2 * (5.0 / 112 + s2 * (35.0 / 1152)))));
+  }
+  return std::atan2(sin, cos);
+}
+
+}  // namespace
+
+void turn_joint(Data& data, int i, double c, double s) {
+  const double c0 = data.cos_q[i], s0 = data.sin_q[i];
+  data.q[i] += angle_of(c * c0 + s * s0, s * c0 - c * s0);
+  data.cos_q[i] = c;
+  data.sin_q[i] = s;
+  count_incremental_move(data, i);
 }
 
 namespace {

@@ -72,7 +72,16 @@ struct Data {
   Eigen::VectorXd q;
   Eigen::VectorXd cos_q, sin_q;        // kept with q so that a cycle needs no trigonometry
   std::vector<Frame> world_from_body;  // 0 T_i, handed down the tree
+  // Incremental updates of cos_q and sin_q since each joint's last exact cos and sin (see
+  // kIncrementalMoves).
+  std::vector<int> incremental_moves;
 };
+
+// move_joint and turn_joint rotate the cached cosine and sine by the step instead of calling
+// cos and sin; each such update may be off by a few units in the last place, and the error adds
+// up. Every kIncrementalMoves updates of a joint its cosine and sine are computed again from q,
+// so that they stay within about 1e-13 of cos(q) and sin(q) (tests/trigonometry_test.cpp).
+inline constexpr int kIncrementalMoves = 256;
 
 // Checks the depth-first order, the unit axes, and that placements, limits, speeds and masses are
 // finite (and masses not negative), and fills subtree_end. Every builder of a Model
@@ -85,6 +94,9 @@ Data make_data(const Model& model);
 void set_configuration(const Model& model, Data& data, const Eigen::VectorXd& q);
 // Moves joint i by dq; the cached cosine and sine follow by angle addition.
 void move_joint(const Model& model, Data& data, int i, double dq);
+// Turns revolute joint i to the angle whose cosine and sine are (c, s), a unit pair, the one
+// nearest its current angle: q moves by the angle between the cached pair and (c, s).
+void turn_joint(Data& data, int i, double c, double s);
 
 // Agent i's own transform i-1 T_i = placement * motion(q_i), computed from its q_i alone, applied
 // to a point p of body i: joint_rotate(p) + joint_offset(). Both take a few multiplications.
