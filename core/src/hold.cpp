@@ -12,13 +12,22 @@ namespace {
 
 constexpr int kMaxLegJoints = 12;
 using Twist = Eigen::Matrix<double, 6, 1>;
-using FootJacobian = Eigen::Matrix<double, 6, Eigen::Dynamic, Eigen::ColMajor, 6, kMaxLegJoints>;
-using JointStep = Eigen::Matrix<double, Eigen::Dynamic, 1, Eigen::ColMajor, kMaxLegJoints, 1>;
-using LegResponse = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::ColMajor, kMaxLegJoints, kMaxLegJoints>;
+// The leg's work is sized at compile time where it can be: a leg of six free joints whose hip is
+// carried by at most six free joints (HRP-2's) gets 6 x 6 matrices that Eigen unrolls, with a zero
+// column for each locked carrier; any other leg gets storage for up to kMaxLegJoints columns.
+// Neither allocates.
+constexpr int kLegMax(int size) { return size == Eigen::Dynamic ? kMaxLegJoints : size; }
+template <int Cols>
+using FootJacobian = Eigen::Matrix<double, 6, Cols, Eigen::ColMajor, 6, kLegMax(Cols)>;
+template <int Size>
+using JointStep = Eigen::Matrix<double, Size, 1, Eigen::ColMajor, kLegMax(Size), 1>;
+template <int Rows, int Cols>
+using LegResponse = Eigen::Matrix<double, Rows, Cols, Eigen::ColMajor, kLegMax(Rows), kLegMax(Cols)>;
 // At most six foot-motion directions are out of a leg's reach.
 using BlockedRows = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::ColMajor, 6, kMaxLegJoints>;
 using BlockedValues = Eigen::Matrix<double, Eigen::Dynamic, 1, Eigen::ColMajor, 6, 1>;
 using BlockedGram = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::ColMajor, 6, 6>;
+constexpr int kFixed = 6;  // the compile-time size of a six-joint leg's work
 
 constexpr int kMaxIterations = 8;
 constexpr double kPositionTolerance = 1e-10;  // m
@@ -57,10 +66,12 @@ Twist foot_twist(const Model& model, const Data& data, const HoldModel& hold) {
 
 HoldError error_of(const Twist& e) { return {e.head<3>().norm(), e.tail<3>().norm()}; }
 
-// How the foot moves per unit motion of each joint in `joints` (world frame: linear, angular).
-FootJacobian foot_jacobian(const Model& model, const Data& data, const HoldModel& hold, const FreeJoints& joints) {
+// How the foot moves per unit motion of each joint in `joints` (world frame: linear, angular);
+// with a fixed number of columns, those past the joints are zero.
+template <int Cols>
+FootJacobian<Cols> foot_jacobian(const Model& model, const Data& data, const HoldModel& hold, const FreeJoints& joints) {
   const Vec3 foot = (world_frame(model, data, hold.body) * hold.sole_offset).translation;
-  FootJacobian jac(6, joints.size);
+  FootJacobian<Cols> jac = FootJacobian<Cols>::Zero(6, Cols == Eigen::Dynamic ? joints.size : Cols);
   for (int c = 0; c < joints.size; ++c) {
     const int j = joints.index[c];
     const Frame& f = data.world_from_body[j];
@@ -91,15 +102,20 @@ HoldResult judge(const Model& model, const Data& data, const HoldModel& hold, co
 // any J so that the six-joint leg gets fixed-size code.
 template <class Jacobian, class Rhs>
 auto pseudo_inverse_times(const Jacobian& jac, const Rhs& rhs) {
-  using Result = Eigen::Matrix<double, Eigen::Dynamic, Rhs::ColsAtCompileTime, Eigen::ColMajor, kMaxLegJoints,
-                               Rhs::MaxColsAtCompileTime>;
+  using Result = Eigen::Matrix<double, Jacobian::ColsAtCompileTime, Rhs::ColsAtCompileTime, Eigen::ColMajor,
+                               Jacobian::MaxColsAtCompileTime, Rhs::MaxColsAtCompileTime>;
   if (jac.cols() >= 6) {
     Eigen::Matrix<double, 6, 6> normal;
     normal.noalias() = jac * jac.transpose();
     normal.diagonal().array() += kDamping;
-    return Result(jac.transpose() * normal.llt().solve(rhs));
+    const Eigen::LLT<Eigen::Matrix<double, 6, 6>> llt(normal);
+    // Column by column: Eigen unrolls the triangular solves for a fixed-size vector only (a 6 x 6
+    // right-hand side took its general blocked path, 4400 instructions a cycle on HRP-2).
+    Eigen::Matrix<double, 6, Rhs::ColsAtCompileTime, Eigen::ColMajor, 6, Rhs::MaxColsAtCompileTime> solved(6, rhs.cols());
+    for (Eigen::Index c = 0; c < rhs.cols(); ++c) solved.col(c) = llt.solve(rhs.col(c));
+    return Result(jac.transpose() * solved);
   }
-  LegResponse normal = jac.transpose() * jac;
+  LegResponse<Eigen::Dynamic, Eigen::Dynamic> normal = jac.transpose() * jac;
   normal.diagonal().array() += kDamping;
   return Result(normal.llt().solve(jac.transpose() * rhs));
 }
@@ -108,27 +124,32 @@ auto pseudo_inverse_times(const Jacobian& jac, const Rhs& rhs) {
 // foot error e where they cannot: A d = b, with the rows of A = N^T J_hip and b = N^T e, where the
 // columns of N span the foot motions out of the range of J_leg. No constraint when the leg has six
 // free joints or more.
+template <int HipCols>
 struct FollowableSteps {
   BlockedRows a;
   BlockedValues b;
-  BlockedGram gram_inverse;  // (A A^T)^+
-  JointStep smallest;        // A^+ b: the smallest such step
+  BlockedGram gram_inverse;     // (A A^T)^+
+  JointStep<HipCols> smallest;  // A^+ b: the smallest such step
 
   bool constrained() const { return a.rows() > 0; }
-  double residual(const JointStep& d) const { return constrained() ? (a * d - b).lpNorm<Eigen::Infinity>() : 0.0; }
+  double residual(const JointStep<HipCols>& d) const {
+    return constrained() ? (a * d - b).template lpNorm<Eigen::Infinity>() : 0.0;
+  }
   // Onto A d = b, as little as it takes.
-  void project(JointStep& d) const {
+  void project(JointStep<HipCols>& d) const {
     if (constrained()) d -= a.transpose() * (gram_inverse * (a * d - b));
   }
 };
 
-FollowableSteps followable_steps(const FootJacobian& leg, const FootJacobian& hips, const Twist& e) {
-  FollowableSteps f;
+template <int LegCols, int HipCols>
+FollowableSteps<HipCols> followable_steps(const FootJacobian<LegCols>& leg, const FootJacobian<HipCols>& hips,
+                                          const Twist& e) {
+  FollowableSteps<HipCols> f;
   const int blocked = std::max(0, 6 - static_cast<int>(leg.cols()));
   f.a.resize(blocked, hips.cols());
   f.b.resize(blocked);
   f.gram_inverse.resize(blocked, blocked);
-  f.smallest = JointStep::Zero(hips.cols());
+  f.smallest = JointStep<HipCols>::Zero(hips.cols());
   if (blocked == 0) return f;
   // The eigenvectors of J_leg J_leg^T with its 6 - k smallest eigenvalues (zero) span the foot
   // motions that k leg joints cannot produce.
@@ -153,11 +174,114 @@ bool within_slack(const HoldError& error, const HoldError& before) {
          error.rotation <= std::max(kRotationSlack, before.rotation);
 }
 
+// An angle as its cosine and sine.
+using Turn = Vec2;
+
+Turn unit_turn(double c, double s) {
+  const double norm = std::sqrt(c * c + s * s);
+  return {c / norm, s / norm};
+}
+
+// r * rotation about x (or y) by the angle of `t` (columns turned as in forward_kinematics).
+Mat3 times_x_rotation(const Mat3& r, const Turn& t) {
+  Mat3 out;
+  out << r.col(0), t.x() * r.col(1) + t.y() * r.col(2), t.x() * r.col(2) - t.y() * r.col(1);
+  return out;
+}
+Mat3 times_y_rotation(const Mat3& r, const Turn& t) {
+  Mat3 out;
+  out << t.x() * r.col(0) - t.y() * r.col(2), r.col(1), t.x() * r.col(2) + t.y() * r.col(0);
+  return out;
+}
+
+// The inverse of the closed-form leg (ClosedFormLeg), joints 0..5 = hip yaw, roll, pitch, knee,
+// ankle pitch, roll: their angles for the foot's body at leg.foot_pose, given the frame of the
+// leg's parent body, on the branch nearest the current angles (knee bent the way it is, ankle roll
+// nearest its angle; the hip's roll has a positive cosine within its limits). Written with H the
+// hip point, A the ankle point and F the foot's rotation: F^T (H - A) = -Rx(-q5) Ry(-q4) w with
+// w = Ry(-q3) knee + ankle, so the knee sets |H - A|, the ankle turns w onto F^T (H - A), and
+// the hip's rotation is what is left of F. False where the foot is out of the leg's reach.
+bool closed_form_angles(const Model& model, const Data& data, const HoldModel& hold, std::array<Turn, 6>& turns) {
+  const ClosedFormLeg& leg = hold.closed_form;
+  const JointModel& hip_yaw = model.joints[hold.leg[0]];
+  const Frame& base = world_frame(model, data, hip_yaw.parent);
+  const Frame& foot = leg.foot_pose;
+  const Vec3 v = foot.rotation.transpose() * (base.act(hip_yaw.placement.translation) - foot.translation);
+  // The knee: |w|^2 = |knee|^2 + |ankle|^2 + 2 ankle . Ry(-q3) knee, where with sagittal offsets
+  // along one line only the cosine's term is left of the dot product's rotation.
+  const Vec3 &k = leg.knee, &a = leg.ankle;
+  const double knee_cos = (v.squaredNorm() - k.squaredNorm() - a.squaredNorm() - 2 * k.y() * a.y()) /
+                          (2 * (k.x() * a.x() + k.z() * a.z()));
+  if (!(std::abs(knee_cos) <= 1)) return false;
+  const double knee_sin = std::copysign(std::sqrt(1 - knee_cos * knee_cos), data.sin_q[hold.leg[3]] < 0 ? -1.0 : 1.0);
+  turns[3] = unit_turn(knee_cos, knee_sin);
+  const Vec3 w(turns[3].x() * k.x() - turns[3].y() * k.z() + a.x(), k.y() + a.y(),
+               turns[3].y() * k.x() + turns[3].x() * k.z() + a.z());
+  // The ankle roll: (Rx(q5) v).y = -w.y, i.e. cos(q5 + psi) = -w.y / |v_yz| with psi the angle of
+  // (v.y, v.z); two roots, the one nearest the current roll.
+  const double yz = std::sqrt(v.y() * v.y() + v.z() * v.z());
+  const double beta_cos = -w.y() / yz;
+  if (!(std::abs(beta_cos) <= 1) || yz == 0) return false;
+  const double beta_sin = std::sqrt(1 - beta_cos * beta_cos), psi_cos = v.y() / yz, psi_sin = v.z() / yz;
+  const Turn up(beta_cos * psi_cos + beta_sin * psi_sin, beta_sin * psi_cos - beta_cos * psi_sin);
+  const Turn down(beta_cos * psi_cos - beta_sin * psi_sin, -beta_sin * psi_cos - beta_cos * psi_sin);
+  const Turn roll_now(data.cos_q[hold.leg[5]], data.sin_q[hold.leg[5]]);
+  const Turn& roll = up.dot(roll_now) >= down.dot(roll_now) ? up : down;
+  turns[5] = unit_turn(roll.x(), roll.y());
+  // The ankle pitch turns (w.x, w.z) onto what is left of -v in the sagittal plane.
+  const double to_x = -v.x(), to_z = -(turns[5].y() * v.y() + turns[5].x() * v.z());
+  turns[4] = unit_turn(w.x() * to_x + w.z() * to_z, w.x() * to_z - w.z() * to_x);
+  // The hip: Rz(q0) Rx(q1) Ry(q2) = base^T F Rx(-q5) Ry(-(q3 + q4)).
+  const Turn shank(turns[3].x() * turns[4].x() - turns[3].y() * turns[4].y(),
+                   turns[3].y() * turns[4].x() + turns[3].x() * turns[4].y());
+  const Mat3 hip = times_y_rotation(times_x_rotation(base.rotation.transpose() * foot.rotation,
+                                                     Turn(turns[5].x(), -turns[5].y())),
+                                    Turn(shank.x(), -shank.y()));
+  turns[0] = unit_turn(hip(1, 1), -hip(0, 1));
+  turns[1] = unit_turn(std::sqrt(hip(0, 1) * hip(0, 1) + hip(1, 1) * hip(1, 1)), hip(2, 1));
+  turns[2] = unit_turn(hip(2, 2), -hip(2, 0));
+  return true;
+}
+
+// Puts the foot back in closed form and updates the leg's frames; false (and nothing moved) where
+// the foot is out of reach.
+bool close_in_closed_form(const Model& model, Data& data, const HoldModel& hold) {
+  std::array<Turn, 6> turns;
+  if (!closed_form_angles(model, data, hold, turns)) return false;
+  for (int k = 0; k < 6; ++k) turn_joint(data, hold.leg[k], turns[k].x(), turns[k].y());
+  const int first = hold.leg.front();
+  forward_kinematics(model, data, first, model.joints[first].subtree_end);
+  return true;
+}
+
 }  // namespace
+
+ClosedFormLeg closed_form_leg(const Model& model, const std::vector<int>& leg, int body, const Frame& sole_offset,
+                              const Frame& world_pose) {
+  using Axis = JointModel::AxisKind;
+  constexpr Axis kAxes[6] = {Axis::z, Axis::x, Axis::y, Axis::y, Axis::y, Axis::x};
+  ClosedFormLeg closed;
+  if (leg.size() != 6 || body != leg.back()) return closed;
+  for (int k = 0; k < 6; ++k) {
+    const JointModel& j = model.joints[leg[k]];
+    if (j.type != JointType::revolute || j.axis_kind != kAxes[k] || j.axis_sign != 1 || !j.placement_is_translation ||
+        (k > 0 && j.parent != leg[k - 1]))
+      return closed;
+  }
+  auto at_joint_before = [&](int k) { return model.joints[leg[k]].placement.translation.isZero(0); };
+  if (!at_joint_before(1) || !at_joint_before(2) || !at_joint_before(5)) return closed;  // the axes meet
+  const Vec3 &knee = model.joints[leg[3]].placement.translation, &ankle = model.joints[leg[4]].placement.translation;
+  const double along = knee.x() * ankle.x() + knee.z() * ankle.z(), across = knee.z() * ankle.x() - knee.x() * ankle.z();
+  if (!(std::abs(across) <= 1e-12 * std::abs(along)) || along == 0) return closed;
+  const JointModel& roll = model.joints[leg[1]];
+  constexpr double kQuarterTurn = 1.5707963267948966;
+  if (!(roll.lower > -kQuarterTurn && roll.upper < kQuarterTurn)) return closed;
+  return {true, knee, ankle, world_pose * sole_offset.inverse()};
+}
 
 HoldModel make_hold(const Model& model, std::string link, int body, const Frame& sole_offset,
                     const Frame& world_pose, const BodyPoint& hand) {
-  HoldModel hold{std::move(link), {}, {}, body, sole_offset, world_pose};
+  HoldModel hold{std::move(link), {}, {}, body, sole_offset, world_pose, {}};
   if (body < 0) return hold;
   const std::vector<int> hand_path = hand.body < 0 ? std::vector<int>{} : model.path_from_root(hand.body);
   // The hand's path and the foot's share their root side; the rest of the foot's path is the leg.
@@ -166,6 +290,7 @@ HoldModel make_hold(const Model& model, std::string link, int body, const Frame&
   if (hold.leg.empty()) return hold;
   const int hip = model.joints[hold.leg.front()].parent;
   if (hip >= 0) hold.hips = model.path_from_root(hip);
+  hold.closed_form = closed_form_leg(model, hold.leg, body, sole_offset, world_pose);
   return hold;
 }
 
@@ -193,18 +318,20 @@ void measure_holds(const Model& model, const Data& data, const Holds& holds, Hol
   for (std::size_t k = 0; k < holds.feet.size(); ++k) hd.errors[k] = hold_error(model, data, holds.feet[k]);
 }
 
-bool fit_hip_step(const Model& model, const Data& data, const HoldModel& hold, const std::vector<char>& locked,
-                  double period, Eigen::VectorXd& step) {
-  if (hold.leg.empty() || hold.hips.empty() || hold.leg.size() > kMaxLegJoints || hold.hips.size() > kMaxLegJoints)
-    return false;
-  for (int j : hold.leg) step[j] = 0;  // the free leg joints get their predicted answer below
-  const FreeJoints legs = free_joints(hold.leg, locked), hips = free_joints(hold.hips, locked);
-  if (hips.size == 0) return false;
-  const FootJacobian leg_jac = foot_jacobian(model, data, hold, legs);
-  const FootJacobian hip_jac = foot_jacobian(model, data, hold, hips);
-  const LegResponse response = -pseudo_inverse_times(leg_jac, hip_jac);
-  const FollowableSteps followable = followable_steps(leg_jac, hip_jac, foot_twist(model, data, hold));
-  JointStep d(hips.size);
+namespace {
+
+// fit_hip_step for the free joints `legs` and `hips`, with their matrices sized LegCols and
+// HipCols.
+template <int LegCols, int HipCols>
+bool fit_free_hip_step(const Model& model, const Data& data, const HoldModel& hold, const FreeJoints& legs,
+                       const FreeJoints& hips, double period, Eigen::VectorXd& step) {
+  const FootJacobian<LegCols> leg_jac = foot_jacobian<LegCols>(model, data, hold, legs);
+  const FootJacobian<HipCols> hip_jac = foot_jacobian<HipCols>(model, data, hold, hips);
+  const LegResponse<LegCols, HipCols> response = -pseudo_inverse_times(leg_jac, hip_jac);
+  // The foot's error matters only in the directions the leg cannot reach: none with six free joints.
+  const Twist error = legs.size < 6 ? foot_twist(model, data, hold) : Twist::Zero();
+  const FollowableSteps<HipCols> followable = followable_steps(leg_jac, hip_jac, error);
+  JointStep<HipCols> d = JointStep<HipCols>::Zero(hip_jac.cols());
   for (int c = 0; c < hips.size; ++c) d[c] = step[hips.index[c]];
   // Every free joint, in the leg and among the hip carriers, may move within its limits and its
   // speed; zero motion is always allowed. Alternating projections onto these sets (the leg's
@@ -244,7 +371,7 @@ bool fit_hip_step(const Model& model, const Data& data, const HoldModel& hold, c
     // What still does not fit after the sweeps is scaled down towards the smallest followable
     // step: d = smallest + t (d - smallest), the largest t in [0, 1] that every set allows.
     followable.project(d);
-    const JointStep along = d - followable.smallest;
+    const JointStep<HipCols> along = d - followable.smallest;
     double t = 1;
     auto keep_within = [&t](double at_start, double slope, double low, double high) {
       if (slope > 0 && at_start + t * slope > high) t = std::max(0.0, (high - at_start) / slope);
@@ -269,9 +396,23 @@ bool fit_hip_step(const Model& model, const Data& data, const HoldModel& hold, c
     d[c] = step[hips.index[c]];
   }
   // The leg's own first-order answer: where its Newton iteration starts.
-  const JointStep predicted = response * d;
+  const JointStep<LegCols> predicted = response * d;
   for (int r = 0; r < legs.size; ++r) step[legs.index[r]] = predicted[r];
   return fitted;
+}
+
+}  // namespace
+
+bool fit_hip_step(const Model& model, const Data& data, const HoldModel& hold, const std::vector<char>& locked,
+                  double period, Eigen::VectorXd& step) {
+  if (hold.leg.empty() || hold.hips.empty() || hold.leg.size() > kMaxLegJoints || hold.hips.size() > kMaxLegJoints)
+    return false;
+  for (int j : hold.leg) step[j] = 0;  // the free leg joints get their predicted answer below
+  const FreeJoints legs = free_joints(hold.leg, locked), hips = free_joints(hold.hips, locked);
+  if (hips.size == 0) return false;
+  if (legs.size == kFixed && hips.size <= kFixed)
+    return fit_free_hip_step<kFixed, kFixed>(model, data, hold, legs, hips, period, step);
+  return fit_free_hip_step<Eigen::Dynamic, Eigen::Dynamic>(model, data, hold, legs, hips, period, step);
 }
 
 HoldResult restore_hold(const Model& model, Data& data, const HoldModel& hold, const HoldError& before,
@@ -281,6 +422,9 @@ HoldResult restore_hold(const Model& model, Data& data, const HoldModel& hold, c
   const bool exact = legs.size >= 6;
   const int first = hold.leg.front(), last = model.joints[first].subtree_end;
   bool settled = legs.size == 0;
+  // The closed form solves what the iteration would converge to; the check below still measures
+  // the foot, and should rounding leave it short the iteration takes over from there.
+  if (hold.closed_form.applies && legs.size == 6) close_in_closed_form(model, data, hold);
   for (int iteration = 0;; ++iteration) {
     const Twist e = foot_twist(model, data, hold);
     const HoldError error = error_of(e);
@@ -288,9 +432,9 @@ HoldResult restore_hold(const Model& model, Data& data, const HoldModel& hold, c
       return judge(model, data, hold, q_before, period);
     if (iteration == kMaxIterations || settled)
       return !exact && within_slack(error, before) ? judge(model, data, hold, q_before, period) : HoldResult{};
-    const FootJacobian jac = foot_jacobian(model, data, hold, legs);
-    const JointStep dq = legs.size == 6 ? JointStep(pseudo_inverse_times(Eigen::Matrix<double, 6, 6>(jac), e))
-                                        : JointStep(pseudo_inverse_times(jac, e));
+    const JointStep<Eigen::Dynamic> dq =
+        legs.size == kFixed ? JointStep<Eigen::Dynamic>(pseudo_inverse_times(foot_jacobian<kFixed>(model, data, hold, legs), e))
+                            : JointStep<Eigen::Dynamic>(pseudo_inverse_times(foot_jacobian<Eigen::Dynamic>(model, data, hold, legs), e));
     for (int c = 0; c < legs.size; ++c) move_joint(model, data, legs.index[c], dq[c]);
     forward_kinematics(model, data, first, last);
     settled = !exact && dq.lpNorm<Eigen::Infinity>() < kSettled;

@@ -23,6 +23,20 @@
 
 namespace jointly {
 
+// A leg whose closure has a closed form, the classic analytic inverse of a humanoid's leg (HRP-2's
+// kind): six revolute joints from the hip, yaw (+z), roll (+x) and pitch (+y) about axes through
+// the hip point, a knee pitch (+y), then an ankle pitch (+y) and roll (+x) about axes through the
+// ankle point, no rotation in any placement, the knee's and the ankle's offsets parallel in the
+// sagittal (x, z) plane (lateral offsets allowed), the foot on the last joint's body and the hip
+// roll's limits inside (-pi/2, pi/2). With six free joints such a leg puts its foot back in one
+// step instead of a Newton iteration; any other leg, or one with a locked joint, iterates.
+struct ClosedFormLeg {
+  bool applies = false;
+  Vec3 knee = Vec3::Zero();   // the knee joint's placement, in the thigh's frame
+  Vec3 ankle = Vec3::Zero();  // the ankle pitch joint's placement, in the shank's frame
+  Frame foot_pose;            // where the foot's body is held: world_pose * sole_offset^-1
+};
+
 // A foot that stands on the floor besides the root foot, and the leg that holds it there.
 struct HoldModel {
   std::string link;
@@ -31,13 +45,20 @@ struct HoldModel {
   int body = -1;          // the body the foot belongs to
   Frame sole_offset;      // the held frame, in that body's frame
   Frame world_pose;       // where it is held
+  ClosedFormLeg closed_form;
 };
 
 // The hold of the sole `sole_offset` of `body` at `world_pose`. Its leg is the path from the root
 // to the foot less the joints that also carry the hand (they belong to the reaching chain). An
-// empty leg means that the foot is on the root body: it stands on its own.
+// empty leg means that the foot is on the root body: it stands on its own. Whether the leg's
+// closure has a closed form is checked here (closed_form_leg).
 HoldModel make_hold(const Model& model, std::string link, int body, const Frame& sole_offset,
                     const Frame& world_pose, const BodyPoint& hand);
+
+// The closed form of `leg` holding the sole `sole_offset` of `body` at `world_pose`, with
+// applies = false when the leg is not of that shape.
+ClosedFormLeg closed_form_leg(const Model& model, const std::vector<int>& leg, int body, const Frame& sole_offset,
+                              const Frame& world_pose);
 
 // The feet a controller holds, and what that makes of each joint.
 struct Holds {
@@ -92,8 +113,10 @@ bool fit_hip_step(const Model& model, const Data& data, const HoldModel& hold, c
                   double period, Eigen::VectorXd& step);
 
 // Moves the free leg joints so that the foot is back in place, updating the leg's frames, and
-// says whether the leg could do it within its limits from q_before over one `period`. Six or more
-// free joints put the foot back to 1e-10 m and rad; fewer put back what they can reach, and the
+// says whether the leg could do it within its limits from q_before over one `period`: in closed
+// form when the leg has one and all six joints are free (the solution nearest the current angles:
+// the one a Newton iteration from there converges to), otherwise by Newton's iteration on the leg's
+// Jacobian, from the leg's current angles. Six or more free joints put the foot back to 1e-10 m and rad; fewer put back what they can reach, and the
 // rest must stay within a slack of 0.5 mm and 5 mrad (or not grow beyond `before`, the error at
 // the start of the cycle): the next cycle's veto takes it back.
 HoldResult restore_hold(const Model& model, Data& data, const HoldModel& hold, const HoldError& before,
