@@ -22,3 +22,9 @@ else()
   add_test(NAME viewer_in_chromium COMMAND sh -c "echo 'skipped: node not found (scripts/setup installs it)'; exit 77")
 endif()
 set_tests_properties(viewer_in_chromium PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)
+
+# The control cycle's heap allocations, counted by a malloc of the test's own: a program apart,
+# so that nothing else runs on that allocator (tests/allocations/cycle_allocations_test.cpp).
+add_executable(jointly_allocation_tests allocations/cycle_allocations_test.cpp)
+target_link_libraries(jointly_allocation_tests PRIVATE jointly_robots GTest::gtest_main)
+gtest_discover_tests(jointly_allocation_tests DISCOVERY_TIMEOUT 60)
