@@ -9,6 +9,7 @@ target_link_libraries(jointly_bench PRIVATE jointly_robots orocos-kdl benchmark:
 add_executable(jointly_evolve_bench evolve_bench.cpp)
 target_include_directories(jointly_evolve_bench PRIVATE ${CMAKE_SOURCE_DIR}/tests)
 target_link_libraries(jointly_evolve_bench PRIVATE jointly_evolve benchmark::benchmark)
+target_compile_definitions(jointly_evolve_bench PRIVATE JOINTLY_CONFIGS="${CMAKE_SOURCE_DIR}/runs/configs")
 find_package(Pagmo CONFIG QUIET)
 if(Pagmo_FOUND)
   target_link_libraries(jointly_evolve_bench PRIVATE Pagmo::pagmo)

@@ -6,6 +6,10 @@
 //   BM_Evaluations/threads:N   evaluate_all() on 16 random-gene individuals (fixed seed) on N
 //                              threads; items_per_second is candidate evaluations per second, and
 //                              threads:2 / threads:1 is the parallel speed-up.
+//   BM_Evaluations/energy_preset/threads:N
+//                              the same on the energy preset's problem (runs/configs/energy.json:
+//                              the hrp2_train scenario, six targets with and without a locked
+//                              elbow, so twelve episodes an evaluation, and the energy fitness).
 //   BM_Optimizer/<name>/seed:S one optimisation run (Iterations(1)), from a population of 16 that
 //                              holds the default gains and 15 uniform random gene vectors:
 //       ga      our GA (ga_start, then ga_generation until ga_finished): population 16, 10
@@ -32,6 +36,7 @@
 
 #include <jointly/evolve/ga.hpp>
 #include <jointly/evolve/problem.hpp>
+#include <jointly/fitness/scenario.hpp>
 #include <jointly/robots/robot.hpp>
 
 #include <benchmark/benchmark.h>
@@ -77,6 +82,16 @@ const Hrp2Fitness& hrp2() {
   return f;
 }
 
+struct EnergyPreset : testing::Hrp2GainProblem {
+  EnergyPreset()
+      : Hrp2GainProblem(load_scenario(JOINTLY_CONFIGS "/scenarios/hrp2_train.json"), FitnessKind::energy) {}
+};
+
+const EnergyPreset& energy_preset() {
+  static const EnergyPreset f;
+  return f;
+}
+
 GaSettings ga_settings() {
   GaSettings s;
   s.population = kPopulation;
@@ -94,14 +109,14 @@ long budget() {
 // Evaluation throughput.
 
 struct ThroughputResult {
+  std::string problem;
   int threads;
   double per_second;
 };
 std::vector<ThroughputResult> throughput_results;
 
-void BM_Evaluations(benchmark::State& state) {
+void BM_Evaluations(benchmark::State& state, const GainProblem& problem, const char* name) {
   const int threads = static_cast<int>(state.range(0));
-  const GainProblem& problem = hrp2().problem;
   std::mt19937_64 rng(20240601);
   std::uniform_real_distribution<double> gene(problem.lower(), problem.upper());
   std::vector<Individual> population(kPopulation);
@@ -118,9 +133,12 @@ void BM_Evaluations(benchmark::State& state) {
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   const auto evaluations = static_cast<std::int64_t>(state.iterations()) * kPopulation;
   state.SetItemsProcessed(evaluations);
-  throughput_results.push_back({threads, static_cast<double>(evaluations) / seconds});
+  throughput_results.push_back({name, threads, static_cast<double>(evaluations) / seconds});
 }
-BENCHMARK(BM_Evaluations)->ArgName("threads")->Arg(1)->Arg(2)->Iterations(6)->UseRealTime()->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Evaluations, three_targets, hrp2().problem, "three targets, 3 episodes each")
+    ->Name("BM_Evaluations")->ArgName("threads")->Arg(1)->Arg(2)->Iterations(6)->UseRealTime()->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Evaluations, energy_preset, energy_preset().problem, "the energy preset, 12 episodes each")
+    ->ArgName("threads")->Arg(1)->Arg(2)->Iterations(2)->UseRealTime()->Unit(benchmark::kMillisecond);
 
 // ---------------------------------------------------------------------------------------------
 // Optimisers at equal budget.
@@ -238,11 +256,11 @@ void register_optimizers() {
 
 void print_tables() {
   if (!throughput_results.empty()) {
-    std::printf("\nEvaluations per second (%d candidates, 3 episodes each):\n", kPopulation);
+    std::printf("\nEvaluations per second (%d candidates):\n", kPopulation);
     double one = 0;
     for (const ThroughputResult& r : throughput_results) {
       if (r.threads == 1) one = r.per_second;
-      std::printf("  threads:%d  %8.2f evals/s", r.threads, r.per_second);
+      std::printf("  %s  threads:%d  %8.2f evals/s", r.problem.c_str(), r.threads, r.per_second);
       if (r.threads > 1 && one > 0) std::printf("  speed-up %.2fx", r.per_second / one);
       std::printf("\n");
     }
