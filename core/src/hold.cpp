@@ -276,6 +276,8 @@ ClosedFormLeg closed_form_leg(const Model& model, const std::vector<int>& leg, i
   const JointModel& roll = model.joints[leg[1]];
   constexpr double kQuarterTurn = 1.5707963267948966;
   if (!(roll.lower > -kQuarterTurn && roll.upper < kQuarterTurn)) return closed;
+  // Nothing else hangs from the leg: its closure is all that moves its frames.
+  if (model.joints[leg[0]].subtree_end != leg[0] + 6) return closed;
   return {true, knee, ankle, world_pose * sole_offset.inverse()};
 }
 
@@ -424,7 +426,8 @@ HoldResult restore_hold(const Model& model, Data& data, const HoldModel& hold, c
   bool settled = legs.size == 0;
   // The closed form solves what the iteration would converge to; the check below still measures
   // the foot, and should rounding leave it short the iteration takes over from there.
-  if (hold.closed_form.applies && legs.size == 6) close_in_closed_form(model, data, hold);
+  if (hold.closed_form.applies && legs.size == 6 && !close_in_closed_form(model, data, hold))
+    forward_kinematics(model, data, first, last);  // the leg's frames, where the iteration starts
   for (int iteration = 0;; ++iteration) {
     const Twist e = foot_twist(model, data, hold);
     const HoldError error = error_of(e);
@@ -455,14 +458,46 @@ void restore(Data& data, const HoldsData& hd) {
   data.sin_q = hd.sin_before;
 }
 
+// Whether every held leg closes in closed form, with all its joints free.
+bool closed_form_for_all(const Holds& holds, const std::vector<char>& locked) {
+  for (const HoldModel& foot : holds.feet) {
+    if (!foot.closed_form.applies) return false;
+    for (int j : foot.leg)
+      if (locked[j]) return false;
+  }
+  return true;
+}
+
+// The forward sweep of every joint but the held legs' (each a subtree of its own when it closes
+// in closed form).
+void forward_kinematics_around_legs(const Model& model, const Holds& holds, Data& data) {
+  for (int i = 0; i < model.size();) {
+    if (holds.held[i]) {
+      i = model.joints[i].subtree_end;
+      continue;
+    }
+    int end = i;
+    while (end < model.size() && !holds.held[end]) ++end;
+    forward_kinematics(model, data, i, end);
+    i = end;
+  }
+}
+
 // Moves every joint by its step from the saved configuration and lets the legs follow. On
 // failure the saved configuration is back, and the answer says why.
 HoldResult try_steps(const Model& model, const Holds& holds, const std::vector<char>& locked, double period,
                      Data& data, const HoldsData& hd, const Eigen::VectorXd& step) {
   restore(data, hd);
+  // Legs that close in closed form need neither their predicted step nor their frames before
+  // their closure (restore_hold): they stay as they stood until then.
+  const bool closed = closed_form_for_all(holds, locked);
   for (int i = 0; i < model.size(); ++i)
-    if (step[i] != 0) move_joint(model, data, i, step[i]);
-  forward_kinematics(model, data);
+    if (step[i] != 0 && !(closed && holds.held[i])) move_joint(model, data, i, step[i]);
+  if (closed) {
+    forward_kinematics_around_legs(model, holds, data);
+  } else {
+    forward_kinematics(model, data);
+  }
   HoldResult all{true, true, 0.0};
   for (std::size_t k = 0; k < holds.feet.size(); ++k) {
     const HoldResult r = restore_hold(model, data, holds.feet[k], hd.errors[k], locked, hd.q_before, period);
