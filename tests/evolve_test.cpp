@@ -1,7 +1,10 @@
 // The GA on a small fixed-seed HRP-2 problem: elitism, convergence, determinism across thread
-// counts, and an exact round trip of its state through a checkpoint.
+// counts, an exact round trip of its state through a checkpoint, and pause / resume without the
+// CLI.
 #include "support/hrp2_gain_problem.hpp"
 
+#include <jointly/core/error.hpp>
+#include <jointly/evolve/checkpoint.hpp>
 #include <jointly/evolve/ga.hpp>
 
 #include <gtest/gtest.h>
@@ -24,18 +27,27 @@ const SmallProblem& small() {
   return p;
 }
 
-GaState run_ga(int threads, int generations) {
-  const SmallProblem& p = small();
-  GaSettings settings = p.settings;
+Ga small_ga(int generations, std::vector<Genes> seeds = {small().default_genes}) {
+  GaSettings settings = small().settings;
   settings.generations = generations;
-  GaState s = ga_start(p.problem, settings, 7, {p.default_genes}, threads);
-  while (!ga_finished(s, settings)) ga_generation(p.problem, settings, s, threads);
-  return s;
+  return Ga(small().problem, settings, 7, std::move(seeds));
+}
+
+void run_to_end(Optimizer& optimizer, int threads) {
+  while (!optimizer.finished()) optimizer.step(threads);
+}
+
+Ga run_ga(int threads, int generations) {
+  Ga ga = small_ga(generations);
+  ga.start(threads);
+  run_to_end(ga, threads);
+  return ga;
 }
 
 TEST(Ga, ChampionNeverGetsWorseAndBeatsTheDefaultGains) {
   const SmallProblem& p = small();
-  const GaState s = run_ga(2, 5);
+  const Ga ga = run_ga(2, 5);
+  const GaState& s = ga.state();
   ASSERT_EQ(s.history.size(), 6u);
   for (std::size_t g = 1; g < s.history.size(); ++g) EXPECT_LE(s.history[g].best, s.history[g - 1].best) << "generation " << g;
   // The default gains are in the first population, so the first champion is at least as good.
@@ -46,29 +58,54 @@ TEST(Ga, ChampionNeverGetsWorseAndBeatsTheDefaultGains) {
   // run's champion 241 J after five generations. The threshold (250 J) leaves room for another
   // libm, not for a broken GA.
   EXPECT_GT(defaults, 255.0);
-  EXPECT_LT(s.population.front().evaluation.fitness, 250.0);
+  EXPECT_LT(ga.champion().evaluation.fitness, 250.0);
   // The champion's recorded fitness is what its genes give.
-  EXPECT_EQ(p.problem.evaluate(s.population.front().genes).fitness, s.population.front().evaluation.fitness);
+  EXPECT_EQ(p.problem.evaluate(ga.champion().genes).fitness, ga.champion().evaluation.fitness);
 }
 
 TEST(Ga, SameSeedSameResultForAnyThreadCount) {
-  const GaState one = run_ga(1, 3), two = run_ga(2, 3);
-  ASSERT_EQ(one.population.size(), two.population.size());
-  for (std::size_t k = 0; k < one.population.size(); ++k) {
-    EXPECT_EQ(one.population[k].genes, two.population[k].genes);
-    EXPECT_EQ(one.population[k].evaluation.fitness, two.population[k].evaluation.fitness);
-  }
+  const Ga one = run_ga(1, 3), two = run_ga(2, 3);
+  EXPECT_EQ(one.state_json(), two.state_json());
 }
 
 TEST(Ga, CheckpointStateRoundTripsExactly) {
-  const SmallProblem& p = small();
-  GaState s = run_ga(2, 2);
-  GaState copy = ga_state_from_json(Json::parse(ga_state_json(s).dump()), "test");
-  EXPECT_EQ(ga_state_json(copy), ga_state_json(s));
+  Ga ga = run_ga(2, 2);
+  Ga copy = small_ga(5);
+  copy.restore(Json::parse(ga.state_json().dump()), "test");
+  EXPECT_EQ(copy.state_json(), ga.state_json());
   // Both continue identically: the generator's state came through.
-  ga_generation(p.problem, p.settings, s, 2);
-  ga_generation(p.problem, p.settings, copy, 1);
-  EXPECT_EQ(ga_state_json(copy), ga_state_json(s));
+  Ga longer = small_ga(5);
+  longer.restore(ga.state_json(), "test");
+  longer.step(2);
+  copy.step(1);
+  EXPECT_EQ(copy.state_json(), longer.state_json());
+}
+
+// What `jointly evolve --pause-after 2`, then `--resume` does, without the CLI: a checkpoint
+// after two generations, a new optimiser restored from it, run to the end.
+TEST(Ga, PausedAndResumedEndsWhereAnUninterruptedRunDoes) {
+  const Json config = {{"test", "pause"}};
+  const Ga whole = run_ga(2, 4);
+  Ga first = small_ga(4);
+  first.start(2);
+  first.step(2);
+  first.step(2);
+  const Json checkpoint = Json::parse(checkpoint_json(first, config).dump());
+  EXPECT_EQ(checkpoint["format"], kGaCheckpointFormat);
+  Ga second = small_ga(4);
+  restore_checkpoint(second, checkpoint, "checkpoint.json", config);
+  run_to_end(second, 1);
+  EXPECT_EQ(second.state_json(), whole.state_json());
+  // Another config, or a state this run could not have reached, is refused naming the key.
+  EXPECT_THROW(restore_checkpoint(second, checkpoint, "checkpoint.json", {{"test", "other"}}), InputError);
+  Json beyond = checkpoint;
+  beyond["state"]["evaluations"] = 99;
+  try {
+    restore_checkpoint(second, beyond, "checkpoint.json", config);
+    ADD_FAILURE() << "accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("checkpoint.json: state.evaluations"), std::string::npos) << e.what();
+  }
 }
 
 TEST(Ga, StopsOnEvaluationsAndOnStall) {
@@ -76,21 +113,25 @@ TEST(Ga, StopsOnEvaluationsAndOnStall) {
   GaSettings budget = p.settings;
   budget.generations = 100;
   budget.max_evaluations = 20;  // 8 first, then 6 children a generation: done after two
-  GaState s = ga_start(p.problem, budget, 7, {}, 2);
-  while (!ga_finished(s, budget)) ga_generation(p.problem, budget, s, 2);
-  EXPECT_EQ(s.generation, 2);
-  EXPECT_EQ(s.evaluations, 20);
+  Ga a(p.problem, budget, 7);
+  a.start(2);
+  run_to_end(a, 2);
+  EXPECT_EQ(a.state().generation, 2);
+  EXPECT_EQ(a.evaluations(), 20);
+  EXPECT_EQ(a.budget(), 20);
 
   GaSettings stall = p.settings;
   stall.generations = 100;
   stall.stall_generations = 2;
-  GaState t = ga_start(p.problem, stall, 7, {}, 2);
-  while (!ga_finished(t, stall)) ga_generation(p.problem, stall, t, 2);
-  ASSERT_GE(t.history.size(), 3u);
-  const std::size_t n = t.history.size();
-  EXPECT_EQ(t.stalled, 2);
-  EXPECT_EQ(t.history[n - 1].best, t.history[n - 3].best);  // two generations without a better champion
-  EXPECT_LT(t.generation, 100);
+  Ga t(p.problem, stall, 7);
+  t.start(2);
+  run_to_end(t, 2);
+  const std::vector<GenerationRecord>& h = t.history();
+  ASSERT_GE(h.size(), 3u);
+  const std::size_t n = h.size();
+  EXPECT_EQ(t.state().stalled, 2);
+  EXPECT_EQ(h[n - 1].best, h[n - 3].best);  // two generations without a better champion
+  EXPECT_LT(t.state().generation, 100);
 }
 
 TEST(Ga, GenesAndGainsConvertBothWays) {

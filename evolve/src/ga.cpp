@@ -5,7 +5,6 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <numeric>
 #include <sstream>
 
 namespace jointly {
@@ -48,7 +47,7 @@ double reflect(double x, double lo, double hi) {
   return lo + (t <= range ? t : 2 * range - t);
 }
 
-Genes child_of(const GainProblem& problem, const GaSettings& settings, const std::vector<Individual>& population,
+Genes child_of(const Problem& problem, const GaSettings& settings, const std::vector<Individual>& population,
                std::mt19937_64& rng) {
   const Genes& a = tournament(population, settings.tournament, rng).genes;
   const Genes& b = tournament(population, settings.tournament, rng).genes;
@@ -67,104 +66,90 @@ Genes child_of(const GainProblem& problem, const GaSettings& settings, const std
   return child;
 }
 
+int elite_count(const GaSettings& settings) { return std::clamp(settings.elites, 0, settings.population); }
+
 }  // namespace
 
-GaState ga_start(const GainProblem& problem, const GaSettings& settings, std::uint64_t seed,
-                 const std::vector<Genes>& seeds, int threads) {
+Ga::Ga(Problem problem, GaSettings settings, std::uint64_t seed, std::vector<Genes> seeds)
+    : problem_(std::move(problem)), settings_(settings), seed_(seed), seeds_(std::move(seeds)) {}
+
+void Ga::start(int threads) {
   GaState s;
-  s.rng.seed(seed);
-  for (int k = 0; k < settings.population; ++k) {
-    Genes genes(problem.dimension());
-    if (k < static_cast<int>(seeds.size())) {
-      genes = seeds[k];
+  s.rng.seed(seed_);
+  for (int k = 0; k < settings_.population; ++k) {
+    Genes genes(problem_.dimension());
+    if (k < static_cast<int>(seeds_.size())) {
+      genes = seeds_[k];
     } else {
-      for (double& g : genes) g = uniform(s.rng, problem.lower(), problem.upper());
+      for (double& g : genes) g = uniform(s.rng, problem_.lower(), problem_.upper());
     }
     s.population.push_back({genes, {}});
   }
-  evaluate_all(problem, s.population, threads);
-  s.evaluations = settings.population;
+  problem_.draw(0);
+  problem_.evaluate_all(s.population, threads);
+  s.evaluations = settings_.population;
   sort_by_fitness(s.population);
   s.history.push_back(record(s));
-  return s;
+  state_ = std::move(s);
+  recorded(state_.history.back());
 }
 
-bool ga_finished(const GaState& s, const GaSettings& settings) {
-  return s.generation >= settings.generations || (settings.max_evaluations > 0 && s.evaluations >= settings.max_evaluations) ||
-         (settings.stall_generations > 0 && s.stalled >= settings.stall_generations);
+bool Ga::finished() const {
+  const GaState& s = state_;
+  return s.generation >= settings_.generations ||
+         (settings_.max_evaluations > 0 && s.evaluations >= settings_.max_evaluations) ||
+         (settings_.stall_generations > 0 && s.stalled >= settings_.stall_generations);
 }
 
-void ga_generation(const GainProblem& problem, const GaSettings& settings, GaState& s, int threads) {
-  const int elites = std::clamp(settings.elites, 0, settings.population);
+void Ga::step(int threads) {
+  GaState& s = state_;
+  const int elites = elite_count(settings_);
   std::vector<Individual> children;
-  for (int k = elites; k < settings.population; ++k) children.push_back({child_of(problem, settings, s.population, s.rng), {}});
-  evaluate_all(problem, children, threads);
-  s.evaluations += static_cast<long>(children.size());
+  for (int k = elites; k < settings_.population; ++k) children.push_back({child_of(problem_, settings_, s.population, s.rng), {}});
   const double previous_best = s.population.front().evaluation.fitness;
-  s.population.resize(elites);  // the elites survive, unevaluated again: a fitness never changes
+  s.population.resize(elites);
+  if (problem_.resamples()) {
+    // The elites meet this generation's episodes too: their last fitness was on other ones.
+    problem_.draw(s.generation + 1);
+    children.insert(children.begin(), s.population.begin(), s.population.end());
+    s.population.clear();
+  }
+  problem_.evaluate_all(children, threads);
+  s.evaluations += static_cast<long>(children.size());
   s.population.insert(s.population.end(), children.begin(), children.end());
   sort_by_fitness(s.population);
   ++s.generation;
   s.stalled = s.population.front().evaluation.fitness < previous_best ? 0 : s.stalled + 1;
   s.history.push_back(record(s));
+  recorded(s.history.back());
 }
 
-namespace {
-
-Json evaluation_state_json(const Evaluation& e) {
-  return {{"fitness", e.fitness}, {"worst", e.worst}, {"episodes", e.episodes}, {"reached", e.reached},
-          {"metrics", metrics_json(e.mean)}, {"largest_metrics", metrics_json(e.largest)},
-          {"fitness_by_kind", e.fitness_by_kind}};
+long Ga::evaluations_after(long generation) const {
+  const int per_generation = settings_.population - (problem_.resamples() ? 0 : elite_count(settings_));
+  return settings_.population + generation * per_generation;
 }
 
-// Every number finite, every count an integer within its range; `where` names the object.
-Evaluation evaluation_from_json(const Json& j, const std::string& where) {
-  require_object(j, where, {"fitness", "worst", "episodes", "reached", "metrics", "largest_metrics", "fitness_by_kind"});
-  auto number = [&](const Json& object, const char* key, const std::string& at) {
-    return finite_number(required(object, key, at), key_path(at, key));
-  };
-  Evaluation e;
-  e.fitness = number(j, "fitness", where);
-  e.worst = number(j, "worst", where);
-  e.episodes = static_cast<int>(integer_within(required(j, "episodes", where), key_path(where, "episodes"), 0, kMaxEpisodes));
-  e.reached = static_cast<int>(integer_within(required(j, "reached", where), key_path(where, "reached"), 0, e.episodes));
-  e.mean = metrics_from_json(required(j, "metrics", where), key_path(where, "metrics"));
-  e.largest = metrics_from_json(required(j, "largest_metrics", where), key_path(where, "largest_metrics"));
-  const std::string kinds_where = key_path(where, "fitness_by_kind");
-  const std::size_t kinds_count = e.fitness_by_kind.size();
-  const std::string expected = std::to_string(kinds_count) + " numbers";
-  const Json& kinds = array(required(j, "fitness_by_kind", where), kinds_where, expected);
-  if (kinds.size() != kinds_count) throw InputError(kinds_where + ": expected " + expected + ", got " + shown(kinds));
-  for (std::size_t k = 0; k < kinds_count; ++k)
-    e.fitness_by_kind[k] = finite_number(kinds[k], kinds_where + "[" + std::to_string(k) + "]");
-  return e;
+long Ga::budget() const {
+  const long all = evaluations_after(settings_.generations);
+  return settings_.max_evaluations > 0 ? std::min(all, settings_.max_evaluations) : all;
 }
-
-Json individual_json(const Individual& i) { return {{"genes", i.genes}, {"evaluation", evaluation_state_json(i.evaluation)}}; }
-
-}  // namespace
 
 Json ga_state_json(const GaState& s) {
   std::ostringstream rng;
   rng << s.rng;
-  Json population = Json::array(), history = Json::array();
+  Json population = Json::array();
   for (const Individual& i : s.population) population.push_back(individual_json(i));
-  for (const GenerationRecord& r : s.history)
-    history.push_back({{"generation", r.generation}, {"evaluations", r.evaluations}, {"best", r.best}, {"mean", r.mean},
-                       {"champion", evaluation_state_json(r.champion)}});
   return {{"generation", s.generation}, {"evaluations", s.evaluations}, {"stalled", s.stalled},
-          {"rng", rng.str()},           {"population", population},     {"history", history}};
+          {"rng", rng.str()},           {"population", population},     {"history", history_json(s.history)}};
 }
 
 GaState ga_state_from_json(const Json& j, const std::string& where) {
   require_object(j, where, {"generation", "evaluations", "stalled", "rng", "population", "history"});
-  auto integer = [&](const Json& object, const char* key, const std::string& at, long long high) {
-    return integer_within(required(object, key, at), key_path(at, key), 0, high);
-  };
+  auto integer = [&](const char* key, long long high) { return integer_within(required(j, key, where), key_path(where, key), 0, high); };
   GaState s;
-  s.generation = static_cast<int>(integer(j, "generation", where, std::numeric_limits<int>::max()));
-  s.evaluations = static_cast<long>(integer(j, "evaluations", where, std::numeric_limits<long>::max()));
-  s.stalled = static_cast<int>(integer(j, "stalled", where, s.generation));
+  s.generation = static_cast<int>(integer("generation", std::numeric_limits<int>::max()));
+  s.evaluations = static_cast<long>(integer("evaluations", std::numeric_limits<long>::max()));
+  s.stalled = static_cast<int>(integer("stalled", s.generation));
   std::istringstream rng(text(required(j, "rng", where), key_path(where, "rng")));
   rng >> s.rng;
   if (!rng) throw InputError(key_path(where, "rng") + ": not a generator state");
@@ -180,46 +165,30 @@ GaState ga_state_from_json(const Json& j, const std::string& where) {
     i.evaluation = evaluation_from_json(required(population[k], "evaluation", at), key_path(at, "evaluation"));
     s.population.push_back(std::move(i));
   }
-  const std::string history_where = key_path(where, "history");
-  const Json& history = array(required(j, "history", where), history_where, "generation records");
-  for (std::size_t k = 0; k < history.size(); ++k) {
-    const std::string at = key_path(history_where, "[" + std::to_string(k) + "]");
-    const Json& r = history[k];
-    require_object(r, at, {"generation", "evaluations", "best", "mean", "champion"});
-    s.history.push_back({static_cast<int>(integer(r, "generation", at, std::numeric_limits<int>::max())),
-                         static_cast<long>(integer(r, "evaluations", at, std::numeric_limits<long>::max())),
-                         finite_number(required(r, "best", at), key_path(at, "best")),
-                         finite_number(required(r, "mean", at), key_path(at, "mean")),
-                         evaluation_from_json(required(r, "champion", at), key_path(at, "champion"))});
-  }
+  s.history = history_from_json(required(j, "history", where), key_path(where, "history"));
   return s;
 }
 
-namespace {
+Json Ga::state_json() const { return ga_state_json(state_); }
 
-// Evaluations made once `generation` generations are done: the first population, then the
-// children of each generation.
-long evaluations_after(const GaSettings& settings, long generation) {
-  return settings.population + generation * (settings.population - std::clamp(settings.elites, 0, settings.population));
-}
-
-void check_state(const GaState& s, const std::string& where, const GaSettings& settings, const GainProblem& problem) {
+void Ga::restore(const Json& json, const std::string& where) {
+  GaState s = ga_state_from_json(json, where);
   auto refuse = [&where](const std::string& key, const std::string& why) { throw InputError(key_path(where, key) + ": " + why); };
-  if (s.generation > settings.generations)
-    refuse("generation", std::to_string(s.generation) + " is beyond the run's " + std::to_string(settings.generations) + " generations");
-  if (s.evaluations != evaluations_after(settings, s.generation))
+  if (s.generation > settings_.generations)
+    refuse("generation", std::to_string(s.generation) + " is beyond the run's " + std::to_string(settings_.generations) + " generations");
+  if (s.evaluations != evaluations_after(s.generation))
     refuse("evaluations", "a run at generation " + std::to_string(s.generation) + " has made " +
-                              std::to_string(evaluations_after(settings, s.generation)) + ", not " + std::to_string(s.evaluations));
-  if (s.population.size() != static_cast<std::size_t>(settings.population))
-    refuse("population", "expected " + std::to_string(settings.population) + " individuals, got " + std::to_string(s.population.size()));
+                              std::to_string(evaluations_after(s.generation)) + ", not " + std::to_string(s.evaluations));
+  if (s.population.size() != static_cast<std::size_t>(settings_.population))
+    refuse("population", "expected " + std::to_string(settings_.population) + " individuals, got " + std::to_string(s.population.size()));
   for (std::size_t k = 0; k < s.population.size(); ++k) {
     const std::string at = "population[" + std::to_string(k) + "]";
     const Individual& i = s.population[k];
-    if (i.genes.size() != problem.dimension())
-      refuse(at + ".genes", "expected " + std::to_string(problem.dimension()) + " genes, got " + std::to_string(i.genes.size()));
+    if (i.genes.size() != problem_.dimension())
+      refuse(at + ".genes", "expected " + std::to_string(problem_.dimension()) + " genes, got " + std::to_string(i.genes.size()));
     for (std::size_t g = 0; g < i.genes.size(); ++g)
-      if (i.genes[g] < problem.lower() || i.genes[g] > problem.upper())
-        refuse(at + ".genes[" + std::to_string(g) + "]", "not " + range_words(problem.lower(), problem.upper()));
+      if (i.genes[g] < problem_.lower() || i.genes[g] > problem_.upper())
+        refuse(at + ".genes[" + std::to_string(g) + "]", "not " + range_words(problem_.lower(), problem_.upper()));
     if (k > 0 && i.evaluation.fitness < s.population[k - 1].evaluation.fitness)
       refuse(at + ".evaluation.fitness", "the population is not sorted by fitness, the champion first");
   }
@@ -228,31 +197,13 @@ void check_state(const GaState& s, const std::string& where, const GaSettings& s
   for (std::size_t k = 0; k < s.history.size(); ++k) {
     const std::string at = "history[" + std::to_string(k) + "]";
     if (s.history[k].generation != static_cast<int>(k)) refuse(at + ".generation", "expected " + std::to_string(k));
-    if (s.history[k].evaluations != evaluations_after(settings, static_cast<long>(k)))
-      refuse(at + ".evaluations", "expected " + std::to_string(evaluations_after(settings, static_cast<long>(k))));
+    if (s.history[k].evaluations != evaluations_after(static_cast<long>(k)))
+      refuse(at + ".evaluations", "expected " + std::to_string(evaluations_after(static_cast<long>(k))));
   }
   if (s.history.back().best != s.population.front().evaluation.fitness)
     refuse("history", "its last best fitness is not the champion's");
-}
-
-}  // namespace
-
-Json ga_checkpoint_json(const GaState& state, const Json& config) {
-  return {{"format", kCheckpointFormat}, {"config", config}, {"state", ga_state_json(state)}};
-}
-
-GaState read_ga_checkpoint(const Json& checkpoint, const std::string& where, const Json& config, const GaSettings& settings,
-                           const GainProblem& problem) {
-  const auto format = checkpoint.is_object() ? checkpoint.find("format") : checkpoint.end();
-  if (!checkpoint.is_object() || format == checkpoint.end() || *format != kCheckpointFormat)
-    throw InputError(where + ": not a jointly GA checkpoint (no \"format\": \"" + std::string(kCheckpointFormat) + "\")");
-  require_object(checkpoint, where, {"format", "config", "state"});
-  if (required(checkpoint, "config", where) != config)
-    throw InputError(where + ": written by a different config or seed; run without --resume, or with the same config");
-  const std::string state_where = key_path(where, "state");
-  GaState s = ga_state_from_json(required(checkpoint, "state", where), state_where);
-  check_state(s, state_where, settings, problem);
-  return s;
+  problem_.draw(s.generation);  // the episodes the population was last scored on
+  state_ = std::move(s);
 }
 
 }  // namespace jointly

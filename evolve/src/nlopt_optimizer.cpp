@@ -33,10 +33,10 @@ bool better(double fitness, double than) { return !std::isnan(fitness) && (std::
 // What one NLopt run has seen so far. The objective below is its only writer; NLopt calls it
 // from the thread that called optimize(), one evaluation after another.
 struct Run {
-  Run(const GainProblem& problem, const NloptProgress& progress, long budget, nlopt::opt& opt)
+  Run(const Problem& problem, const NloptProgress& progress, long budget, nlopt::opt& opt)
       : problem(problem), progress(progress), budget(budget), opt(opt) {}
 
-  const GainProblem& problem;
+  const Problem& problem;
   const NloptProgress& progress;
   long budget;
   nlopt::opt& opt;
@@ -73,7 +73,7 @@ double objective(unsigned n, const double* x, double* /*grad: derivative-free*/,
   }
 }
 
-Genes clamped(const GainProblem& problem, const Genes& genes, const char* what) {
+Genes clamped(const Problem& problem, const Genes& genes, const char* what) {
   if (genes.size() != problem.dimension())
     throw std::invalid_argument(std::string(what) + ": " + std::to_string(genes.size()) + " genes, the problem has " +
                                 std::to_string(problem.dimension()));
@@ -114,7 +114,7 @@ unsigned long nlopt_seed(std::uint64_t seed) { return static_cast<unsigned long>
 
 }  // namespace
 
-Individual nlopt_minimize(const GainProblem& problem, const NloptSettings& settings, std::uint64_t seed,
+Individual nlopt_minimize(const Problem& problem, const NloptSettings& settings, std::uint64_t seed,
                           const Genes& start, const NloptProgress& progress) {
   const nlopt::algorithm algorithm = global_algorithm(settings.algorithm);
   if (settings.evaluations < 1)
@@ -133,7 +133,7 @@ Individual nlopt_minimize(const GainProblem& problem, const NloptSettings& setti
   return optimize(opt, run, std::move(x));
 }
 
-Individual nlopt_polish(const GainProblem& problem, const Individual& champion, const std::string& algorithm,
+Individual nlopt_polish(const Problem& problem, const Individual& champion, const std::string& algorithm,
                         long evaluations, const NloptProgress& progress) {
   const nlopt::algorithm local = local_algorithm(algorithm);
   if (evaluations <= 0) return champion;
@@ -145,6 +145,49 @@ Individual nlopt_polish(const GainProblem& problem, const Individual& champion, 
   run.have_best = true;
   nlopt::srand(0);  // BOBYQA and Sbplx draw nothing; seeded anyway so that a run never depends on the time
   return optimize(opt, run, std::move(x));
+}
+
+NloptOptimizer::NloptOptimizer(Problem problem, NloptSettings settings, std::uint64_t seed, Genes start, long record_every)
+    : problem_(std::move(problem)), settings_(std::move(settings)), seed_(seed), start_(std::move(start)),
+      record_every_(std::max(1L, record_every)) {
+  global_algorithm(settings_.algorithm);  // a bad name is refused before any work
+}
+
+void NloptOptimizer::start(int /*threads: NLopt evaluates one point after another*/) { problem_.draw(0); }
+
+void NloptOptimizer::step(int /*threads*/) {
+  auto progress = [this](long evaluations, const Individual& best) {
+    if (evaluations % record_every_ != 0 && evaluations != settings_.evaluations) return;
+    const double fitness = best.evaluation.fitness;
+    history_.push_back({static_cast<int>(history_.size()), evaluations, fitness, fitness, best.evaluation});
+    recorded(history_.back());
+  };
+  champion_ = nlopt_minimize(problem_, settings_, seed_, start_, progress);
+  done_ = true;
+}
+
+Polished::Polished(std::unique_ptr<Optimizer> inner, std::string algorithm, long evaluations)
+    : inner_(std::move(inner)), algorithm_(std::move(algorithm)), evaluations_(evaluations) {
+  local_algorithm(algorithm_);  // a bad name is refused before any work
+}
+
+void Polished::step(int threads) {
+  if (!inner_->finished()) {
+    inner_->step(threads);
+    return;
+  }
+  long used = 0;
+  champion_ = nlopt_polish(inner_->problem(), inner_->champion(), algorithm_, evaluations_,
+                           [&used](long evaluations, const Individual&) { used = evaluations; });
+  history_ = inner_->history();
+  GenerationRecord r = history_.back();
+  r.generation += 1;
+  r.evaluations += used;
+  r.best = r.mean = champion_.evaluation.fitness;
+  r.champion = champion_.evaluation;
+  history_.push_back(r);
+  polished_ = true;
+  recorded(r);
 }
 
 }  // namespace jointly

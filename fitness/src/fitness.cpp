@@ -48,10 +48,11 @@ double episode_score(const EpisodeResult& r, FitnessKind kind) {
 Evaluator::Evaluator(const Robot& robot, Scenario scenario, FitnessKind kind)
     : robot_(robot), scenario_(std::move(scenario)), kind_(kind), episodes_(scenario_episodes(robot, scenario_)),
       q0_(posture(robot, scenario_.start_posture.empty() ? robot.start_posture : scenario_.start_posture,
-                  key_path(scenario_.source, "start_posture"))) {}
+                  key_path(scenario_.source, "start_posture"))),
+      stance_(stance_controller(robot, q0_, robot.default_gains)) {}
 
 EpisodeResult Evaluator::run(const Gains& gains, const EpisodeSpec& episode) const {
-  const Controller controller = stance_controller(robot_, q0_, gains, episode.failed);
+  const Controller controller = with_gains(stance_, gains, episode.failed);
   MetricsRecorder recorder(robot_.model, controller.period, episode.task);
   const Episode e = run_episode(robot_.model, controller, q0_, episode.task, scenario_.episode,
                                 [&recorder](const CycleState& s) { recorder.observe(s); });

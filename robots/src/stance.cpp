@@ -1,6 +1,9 @@
 // The controller of a robot standing in a posture: its support polygon, its held feet, its gains.
 #include <jointly/robots/robot.hpp>
 
+#include <algorithm>
+#include <stdexcept>
+
 namespace jointly {
 
 Frame sole_frame(const Robot& robot, const Data& data, const Sole& sole) {
@@ -26,6 +29,17 @@ Controller stance_controller(const Robot& robot, const Eigen::VectorXd& q0, Gain
     if (!hold.leg.empty()) holds.push_back(std::move(hold));  // a foot on the root body stands on its own
   }
   Controller c = make_controller(model, robot.hand, convex_support(corners), std::move(holds), std::move(gains));
+  for (int i : failed) c.locked[i] = 1;
+  return c;
+}
+
+Controller with_gains(const Controller& stance, Gains gains, const std::vector<int>& failed) {
+  const auto n = static_cast<Eigen::Index>(stance.locked.size());
+  if (gains.alpha_target.size() != n || gains.alpha_com.size() != n)
+    throw std::invalid_argument("gains do not match the stance's joints");
+  Controller c = stance;
+  c.gains = std::move(gains);
+  std::fill(c.locked.begin(), c.locked.end(), 0);
   for (int i : failed) c.locked[i] = 1;
   return c;
 }

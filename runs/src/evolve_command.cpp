@@ -4,6 +4,8 @@
 #include "progress.hpp"
 
 #include <jointly/core/error.hpp>
+#include <jointly/evolve/checkpoint.hpp>
+#include <jointly/evolve/gain_problem.hpp>
 #include <jointly/runs/commands.hpp>
 #include <jointly/runs/output.hpp>
 #include <jointly/runs/run_config.hpp>
@@ -72,85 +74,15 @@ Json alpha_json(const Robot& robot, const RunConfig& c, const GainProblem& probl
           {"gains", gains_json(robot, problem.gains(champion.genes))}};
 }
 
-class GaRun {
- public:
-  GaRun(const RunConfig& c, const GainProblem& problem, fs::path dir) : c_(c), problem_(problem), dir_(std::move(dir)) {}
-
-  // Runs (or continues) the GA; false when paused before the end.
-  bool run(bool resume, int pause_after, const Genes& start) {
-    const fs::path checkpoint = dir_ / "checkpoint.json";
-    std::error_code ec;
-    if (resume && fs::exists(fs::symlink_status(checkpoint, ec))) {
-      state_ = load(checkpoint.string());
-    } else {
-      if (resume) std::cerr << "jointly: no checkpoint in " << dir_.string() << ", starting afresh\n";
-      state_ = ga_start(problem_, c_.ga, c_.seed, {start}, c_.threads);
-    }
-    ProgressBar bar(c_.ga.generations);
-    const long evaluations_before = state_.evaluations;
-    int this_time = 0;
-    bar.update(state_.generation, fitness_detail(state_.history.back(), 0));
-    while (!ga_finished(state_, c_.ga)) {
-      if (pause_after > 0 && this_time == pause_after) {
-        save(checkpoint.string());
-        bar.finish();
-        return false;
-      }
-      ga_generation(problem_, c_.ga, state_, c_.threads);
-      ++this_time;
-      bar.update(state_.generation, fitness_detail(state_.history.back(), bar.rate(state_.evaluations - evaluations_before)));
-      if (c_.checkpoint_every > 0 && state_.generation % c_.checkpoint_every == 0) save(checkpoint.string());
-    }
-    bar.finish();
-    save(checkpoint.string());
-    return true;
+// Continues from the checkpoint in `dir` when asked to and there is one, else starts afresh.
+void start_or_resume(Optimizer& optimizer, const RunConfig& c, const fs::path& checkpoint, bool resume) {
+  std::error_code ec;
+  if (resume && fs::exists(fs::symlink_status(checkpoint, ec))) {
+    restore_checkpoint(optimizer, read_json_file(checkpoint.string()), checkpoint.string(), result_config(c));
+    return;
   }
-
-  const GaState& state() const { return state_; }
-
- private:
-  void save(const std::string& path) const { write_json_atomically(path, ga_checkpoint_json(state_, result_config(c_))); }
-
-  GaState load(const std::string& path) const {
-    return read_ga_checkpoint(read_json_file(path), path, result_config(c_), c_.ga, problem_);
-  }
-
-  const RunConfig& c_;
-  const GainProblem& problem_;
-  fs::path dir_;
-  GaState state_;
-};
-
-// A history row every `population` evaluations, so that NLopt's runs plot beside the GA's.
-Individual run_nlopt(const RunConfig& c, const GainProblem& problem, const Genes& start, std::vector<GenerationRecord>& history) {
-  ProgressBar bar(c.nlopt.evaluations);
-  auto progress = [&](long evaluations, const Individual& best) {
-    if (evaluations % c.ga.population != 0 && evaluations != c.nlopt.evaluations) return;
-    const double fitness = best.evaluation.fitness;
-    history.push_back({static_cast<int>(history.size()), evaluations, fitness, fitness, best.evaluation});
-    std::ostringstream s;
-    s << "eval " << evaluations << " best " << fitness << " | " << static_cast<long>(bar.rate(evaluations))
-      << " eval/s";
-    bar.update(evaluations, s.str());
-  };
-  Individual champion = nlopt_minimize(problem, c.nlopt, c.seed, start, progress);
-  bar.finish();
-  return champion;
-}
-
-// The local polish, as one more history row with the evaluations it really made.
-Individual polish(const RunConfig& c, const GainProblem& problem, const Individual& champion,
-                  std::vector<GenerationRecord>& history) {
-  long used = 0;
-  Individual polished = nlopt_polish(problem, champion, c.polish, c.polish_evaluations,
-                                     [&used](long evaluations, const Individual&) { used = evaluations; });
-  GenerationRecord r = history.back();
-  r.generation += 1;
-  r.evaluations += used;
-  r.best = r.mean = polished.evaluation.fitness;
-  r.champion = polished.evaluation;
-  history.push_back(r);
-  return polished;
+  if (resume) std::cerr << "jointly: no checkpoint in " << checkpoint.parent_path().string() << ", starting afresh\n";
+  optimizer.start(c.threads);
 }
 
 void run(EvolveCommand cmd) {
@@ -160,35 +92,45 @@ void run(EvolveCommand cmd) {
   if (!cmd.out.empty()) c.output = cmd.out;
   if (cmd.pause_after > 0 && c.optimizer != "ga") throw InputError("--pause-after: only the GA can be paused and resumed");
   const Robot robot = load_robot(c.robot, c.profile.empty() ? std::nullopt : std::optional(c.profile));
-  const Evaluator evaluator(robot, c.scenario, c.fitness);
-  const GainProblem problem(evaluator, c.gene_min, c.gene_max);
+  GainProblem gain_problem(Evaluator(robot, c.scenario, c.fitness), c.gene_min, c.gene_max);
+  const Genes start = gain_problem.genes(robot.default_gains);
+  const std::unique_ptr<Optimizer> optimizer = make_optimizer(c, std::move(gain_problem), start);
   const fs::path dir(c.output);
   std::error_code ec;
   fs::create_directories(dir, ec);
   if (ec) throw InputError(c.output + ": cannot create the output directory");
   check_writable_directory(c.output);  // before the first evaluation, not at the first checkpoint
 
-  const Genes start = problem.genes(robot.default_gains);
-  std::vector<GenerationRecord> history;
-  Individual champion;
-  if (c.optimizer == "ga") {
-    GaRun ga(c, problem, dir);
-    if (!ga.run(cmd.resume, cmd.pause_after, start)) {
-      std::cerr << "paused at generation " << ga.state().generation << "; continue with --resume\n";
+  const fs::path checkpoint = dir / "checkpoint.json";
+  auto save = [&] { write_json_atomically(checkpoint.string(), checkpoint_json(*optimizer, result_config(c))); };
+  ProgressBar bar(optimizer->budget());
+  start_or_resume(*optimizer, c, checkpoint, cmd.resume);
+  const long evaluations_before = optimizer->evaluations();
+  if (!optimizer->history().empty()) bar.update(evaluations_before, fitness_detail(optimizer->history().back(), 0));
+  optimizer->on_record([&](const GenerationRecord& r) {
+    bar.update(r.evaluations, fitness_detail(r, bar.rate(r.evaluations - evaluations_before)));
+  });
+  for (int steps = 0; !optimizer->finished(); ++steps) {
+    if (cmd.pause_after > 0 && steps == cmd.pause_after) {
+      save();
+      bar.finish();
+      std::cerr << "paused at generation " << optimizer->history().back().generation << "; continue with --resume\n";
       return;
     }
-    champion = ga.state().population.front();
-    history = ga.state().history;
-  } else {
-    champion = run_nlopt(c, problem, start, history);
+    optimizer->step(c.threads);
+    const int generation = optimizer->history().back().generation;
+    if (optimizer->pausable() && c.checkpoint_every > 0 && generation % c.checkpoint_every == 0) save();
   }
-  if (!c.polish.empty()) champion = polish(c, problem, champion, history);
+  bar.finish();
+  if (optimizer->pausable()) save();
+  const Individual& champion = optimizer->champion();
+  const GainProblem& problem = *optimizer->problem().extract<GainProblem>();
   const std::string alpha_path = (dir / "alpha.json").string();
-  write_files_atomically({{(dir / "history.csv").string(), history_csv(history)},
+  write_files_atomically({{(dir / "history.csv").string(), history_csv(optimizer->history())},
                           {alpha_path, json_output_text(alpha_json(robot, c, problem, champion), alpha_path)}});
   std::cout << "champion " << fitness_name(c.fitness) << " fitness " << champion.evaluation.fitness << " ("
             << champion.evaluation.reached << "/" << champion.evaluation.episodes << " episodes reached); wrote "
-            << (dir / "alpha.json").string() << " and history.csv\n";
+            << alpha_path << " and history.csv\n";
 }
 
 }  // namespace

@@ -92,6 +92,16 @@ RunConfig parse_run_config(const Json& json, const std::string& where, const std
   return c;
 }
 
+std::unique_ptr<Optimizer> make_optimizer(const RunConfig& c, Problem problem, const Genes& start) {
+  std::unique_ptr<Optimizer> optimizer;
+  if (c.optimizer == "ga")
+    optimizer = std::make_unique<Ga>(std::move(problem), c.ga, c.seed, std::vector<Genes>{start});
+  else
+    optimizer = std::make_unique<NloptOptimizer>(std::move(problem), c.nlopt, c.seed, start, c.ga.population);
+  if (c.polish.empty()) return optimizer;
+  return std::make_unique<Polished>(std::move(optimizer), c.polish, c.polish_evaluations);
+}
+
 RunConfig read_run_config(const std::string& path) {
   return parse_run_config(read_json_file(path), path, std::filesystem::path(path).parent_path().string());
 }

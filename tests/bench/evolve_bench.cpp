@@ -3,12 +3,12 @@
 // The fitness is the HRP-2's energy (J) on three targets (floor, chest height, in front of the
 // waist), 2000 cycles at most per episode, so one evaluation is three episodes.
 //
-//   BM_Evaluations/threads:N   evaluate_all() on 16 random-gene individuals (fixed seed) on N
+//   BM_Evaluations/threads:N   GainProblem::evaluate_all() on 16 random-gene individuals (fixed seed) on N
 //                              threads; items_per_second is candidate evaluations per second, and
 //                              threads:2 / threads:1 is the parallel speed-up.
 //   BM_Optimizer/<name>/seed:S one optimisation run (Iterations(1)), from a population of 16 that
 //                              holds the default gains and 15 uniform random gene vectors:
-//       ga      our GA (ga_start, then ga_generation until ga_finished): population 16, 10
+//       ga      our GA (Ga: start, then step until finished): population 16, 10
 //               generations, the other GaSettings at their defaults (2 elites, so 14 children a
 //               generation): B = 16 + 10 x 14 = 156 evaluations, evaluated on 2 threads.
 //       sga, cmaes, pso   pagmo2 (population 16, their default parameters; cmaes with
@@ -111,7 +111,7 @@ void BM_Evaluations(benchmark::State& state) {
   }
   const auto start = std::chrono::steady_clock::now();
   for (auto _ : state) {
-    evaluate_all(problem, population, threads);
+    problem.evaluate_all(population, threads);
     benchmark::DoNotOptimize(population.data());
     benchmark::ClobberMemory();
   }
@@ -146,16 +146,17 @@ void report(benchmark::State& state, OptimizerResult r) {
 void BM_OptimizerGa(benchmark::State& state, unsigned seed) {
   const Hrp2Fitness& f = hrp2();
   const GaSettings settings = ga_settings();
-  GaState ga;
+  Ga ga(f.problem, settings, seed, {f.default_genes});
   double wall = 0;
   for (auto _ : state) {
     const auto start = std::chrono::steady_clock::now();
-    ga = ga_start(f.problem, settings, seed, {f.default_genes}, kGaThreads);
-    while (!ga_finished(ga, settings)) ga_generation(f.problem, settings, ga, kGaThreads);
+    ga = Ga(f.problem, settings, seed, {f.default_genes});
+    ga.start(kGaThreads);
+    while (!ga.finished()) ga.step(kGaThreads);
     wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   }
-  if (ga.evaluations != budget()) state.SkipWithError("the GA's evaluation count is not the budget");
-  report(state, {"ga", seed, ga.population.front().evaluation.fitness, ga.evaluations, wall,
+  if (ga.evaluations() != budget()) state.SkipWithError("the GA's evaluation count is not the budget");
+  report(state, {"ga", seed, ga.champion().evaluation.fitness, ga.evaluations(), wall,
                  "evaluate_all on " + std::to_string(kGaThreads) + " threads"});
 }
 

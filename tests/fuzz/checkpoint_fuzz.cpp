@@ -1,10 +1,12 @@
 // GA checkpoints, read as `jointly evolve --resume` reads OUT/checkpoint.json: the file parsed,
-// then validated by read_ga_checkpoint() against the run config it records (read as a run config
+// then validated by restore_checkpoint() against the run config it records (read as a run config
 // of its own, on HRP-2), as a resume validates it against the user's config. An accepted state
 // must be one the GA can go on from: every number finite, a champion and a history to continue,
 // genomes of one length.
 #include "fuzz_support.hpp"
 
+#include <jointly/evolve/checkpoint.hpp>
+#include <jointly/evolve/gain_problem.hpp>
 #include <jointly/evolve/ga.hpp>
 #include <jointly/runs/run_config.hpp>
 
@@ -39,9 +41,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     if (config == j.end()) throw InputError(path + ": no config");
     const RunConfig c = parse_run_config(*config, key_path(path, "config"), fuzz::temp_dir());
     if (!c.robot.empty() && c.robot != "hrp2") throw InputError(path + ": the fuzz target resumes HRP-2 runs only");
-    const Evaluator evaluator(fuzz::hrp2(), c.scenario, c.fitness);
-    const GainProblem problem(evaluator, c.gene_min, c.gene_max);
-    s = read_ga_checkpoint(j, path, *config, c.ga, problem);
+    Ga ga(GainProblem(Evaluator(fuzz::hrp2(), c.scenario, c.fitness), c.gene_min, c.gene_max), c.ga, c.seed);
+    restore_checkpoint(ga, j, path, *config);
+    s = ga.state();
   });
   if (!ok) return 0;
   fuzz::require(s.generation >= 0 && s.evaluations >= 0 && s.stalled >= 0, "counters are not negative");

@@ -1,7 +1,7 @@
 // The HRP-2 gain problem on a few targets: what the optimiser tests and benchmarks run on.
 #pragma once
 
-#include <jointly/evolve/problem.hpp>
+#include <jointly/evolve/gain_problem.hpp>
 #include <jointly/robots/robot.hpp>
 
 #include <string>
@@ -17,14 +17,13 @@ inline Scenario few_targets(std::string name, std::vector<Vec3> targets, int max
   return s;
 }
 
-// Holds what the problem refers to (the robot, the evaluator), so build it once and keep it.
+// Holds the robot the problem refers to, so build it once and keep it.
 struct Hrp2GainProblem {
   Hrp2GainProblem(const Scenario& scenario, FitnessKind kind)
-      : evaluator(robot, scenario, kind), problem(evaluator), default_genes(problem.genes(robot.default_gains)) {}
+      : problem(Evaluator(robot, scenario, kind)), default_genes(problem.genes(robot.default_gains)) {}
   Hrp2GainProblem(const Hrp2GainProblem&) = delete;
 
   Robot robot = load_robot("hrp2");
-  Evaluator evaluator;
   GainProblem problem;
   Genes default_genes;  // the profile's default gains
 };

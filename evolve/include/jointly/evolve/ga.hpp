@@ -2,9 +2,13 @@
 // mutation, elitism. Its whole state is a value (GaState) that a checkpoint holds, so a resumed
 // run continues to exactly the result of an uninterrupted one. All random draws are made by the
 // calling thread, in a fixed order; only evaluation runs in parallel.
+//
+// On a problem that resamples (problem.hpp), generation g's children and the elites are all
+// evaluated on generation g's episodes: every candidate of a generation meets the same ones, and
+// an elite's fitness is what it scores on them, not on the episodes it survived.
 #pragma once
 
-#include <jointly/evolve/problem.hpp>
+#include <jointly/evolve/optimizer.hpp>
 
 #include <cstdint>
 #include <random>
@@ -25,14 +29,6 @@ struct GaSettings {
   int stall_generations = 0;     // stop after this many generations without a better champion; 0: never
 };
 
-struct GenerationRecord {
-  int generation = 0;
-  long evaluations = 0;
-  double best = 0;
-  double mean = 0;
-  Evaluation champion;
-};
-
 struct GaState {
   int generation = 0;  // generations completed after the initial population
   long evaluations = 0;
@@ -42,28 +38,49 @@ struct GaState {
   std::vector<GenerationRecord> history;
 };
 
-// The initial population: the given seeds (e.g. the default gains) first, then uniform random
-// genes; evaluated.
-GaState ga_start(const GainProblem& problem, const GaSettings& settings, std::uint64_t seed,
-                 const std::vector<Genes>& seeds, int threads);
-bool ga_finished(const GaState& state, const GaSettings& settings);
-// One generation: selection, crossover, mutation, evaluation of the children, elitism.
-void ga_generation(const GainProblem& problem, const GaSettings& settings, GaState& state, int threads);
+inline constexpr const char* kGaCheckpointFormat = "jointly-ga-checkpoint-1";
 
+class Ga final : public Optimizer {
+ public:
+  // `seeds` (e.g. the default gains' genes) open the first population, uniform random genes
+  // fill the rest.
+  Ga(Problem problem, GaSettings settings, std::uint64_t seed, std::vector<Genes> seeds = {});
+
+  std::string name() const override { return "GA"; }
+  void start(int threads) override;
+  bool finished() const override;
+  // Selection, crossover, mutation, evaluation of the children (and of the elites when the
+  // problem resamples), elitism.
+  void step(int threads) override;
+
+  const Problem& problem() const override { return problem_; }
+  const Individual& champion() const override { return state_.population.front(); }
+  const std::vector<GenerationRecord>& history() const override { return state_.history; }
+  long budget() const override;
+  const GaState& state() const { return state_; }
+  const GaSettings& settings() const { return settings_; }
+
+  bool pausable() const override { return true; }
+  std::string format() const override { return kGaCheckpointFormat; }
+  Json state_json() const override;
+  // A state this run could have reached: generation at most settings.generations, the
+  // evaluation count of that generation, settings.population individuals sorted by fitness, each
+  // with problem.dimension() genes within the bounds, one history record per generation.
+  void restore(const Json& state, const std::string& where) override;
+
+ private:
+  // Evaluations made once `generation` generations are done.
+  long evaluations_after(long generation) const;
+
+  Problem problem_;
+  GaSettings settings_;
+  std::uint64_t seed_;
+  std::vector<Genes> seeds_;
+  GaState state_;
+};
+
+// The state as Ga::state_json() writes it: every key there, of its type, every number finite.
 Json ga_state_json(const GaState& state);
-// The state as written by ga_state_json(): every key there, of its type, every number finite.
 GaState ga_state_from_json(const Json& json, const std::string& where);
-
-// Checkpoints: {"format": kCheckpointFormat, "config": the run's config, "state": the GA state}.
-inline constexpr const char* kCheckpointFormat = "jointly-ga-checkpoint-1";
-constexpr long long kMaxEpisodes = 1000000000;  // per evaluation, in a checkpoint
-Json ga_checkpoint_json(const GaState& state, const Json& config);
-// A checkpoint validated in full before a run resumes from it: the format tag; the same `config`;
-// a state this run could have reached under `settings` (generation at most settings.generations,
-// the evaluation count of that generation, settings.population individuals sorted by fitness,
-// each with problem.dimension() genes within the problem's bounds, one history record per
-// generation). Anything else is an InputError naming `where` and the key.
-GaState read_ga_checkpoint(const Json& checkpoint, const std::string& where, const Json& config,
-                           const GaSettings& settings, const GainProblem& problem);
 
 }  // namespace jointly

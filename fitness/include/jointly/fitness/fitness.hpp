@@ -50,6 +50,7 @@ struct Evaluation {
 };
 
 // Runs the scenario's episodes for given gains. Thread-safe: evaluate() only reads the evaluator.
+// The robot, shared read-only, must outlive it.
 class Evaluator {
  public:
   Evaluator(const Robot& robot, Scenario scenario, FitnessKind kind);
@@ -71,6 +72,7 @@ class Evaluator {
   FitnessKind kind_;
   std::vector<EpisodeSpec> episodes_;
   Eigen::VectorXd q0_;
+  Controller stance_;  // standing at q0 with the default gains, built once
 };
 
 Json metrics_json(const MotionMetrics& m);

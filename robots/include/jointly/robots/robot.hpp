@@ -83,5 +83,8 @@ Frame sole_frame(const Robot& robot, const Data& data, const Sole& sole);
 // feet held where they are, these gains and failed agents.
 Controller stance_controller(const Robot& robot, const Eigen::VectorXd& q0, Gains gains,
                              const std::vector<int>& failed = {});
+// The same stance with other gains and failed agents, without its forward kinematics, support
+// polygon and holds built again: what an evaluator builds once per scenario, not per episode.
+Controller with_gains(const Controller& stance, Gains gains, const std::vector<int>& failed = {});
 
 }  // namespace jointly

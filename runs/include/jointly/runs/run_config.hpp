@@ -36,6 +36,7 @@
 
 #include <cstdint>
 #include <limits>
+#include <memory>
 #include <string>
 
 namespace jointly {
@@ -69,5 +70,9 @@ struct RunConfig {
 RunConfig read_run_config(const std::string& path);
 // Parses a config held in memory; `dir` is where relative paths start.
 RunConfig parse_run_config(const Json& json, const std::string& where, const std::string& dir);
+
+// The config's optimiser on `problem`, from `start` (the default gains' genes: the GA's first
+// population holds them, NLopt starts there), wrapped in its polish if it names one.
+std::unique_ptr<Optimizer> make_optimizer(const RunConfig& c, Problem problem, const Genes& start);
 
 }  // namespace jointly

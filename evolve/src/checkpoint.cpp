@@ -1,0 +1,22 @@
+#include <jointly/evolve/checkpoint.hpp>
+
+#include <jointly/core/error.hpp>
+
+namespace jointly {
+
+Json checkpoint_json(const Optimizer& optimizer, const Json& config) {
+  return {{"format", optimizer.format()}, {"config", config}, {"state", optimizer.state_json()}};
+}
+
+void restore_checkpoint(Optimizer& optimizer, const Json& checkpoint, const std::string& where, const Json& config) {
+  const std::string format = optimizer.format();
+  const auto tag = checkpoint.is_object() ? checkpoint.find("format") : checkpoint.end();
+  if (!checkpoint.is_object() || tag == checkpoint.end() || *tag != format)
+    throw InputError(where + ": not a jointly " + optimizer.name() + " checkpoint (no \"format\": \"" + format + "\")");
+  require_object(checkpoint, where, {"format", "config", "state"});
+  if (required(checkpoint, "config", where) != config)
+    throw InputError(where + ": written by a different config or seed; run without --resume, or with the same config");
+  optimizer.restore(required(checkpoint, "state", where), key_path(where, "state"));
+}
+
+}  // namespace jointly
