@@ -32,9 +32,13 @@ if(jointly_with_mpi)
   target_compile_definitions(jointly_island_tests PRIVATE JOINTLY_CONFIGS="${CMAKE_SOURCE_DIR}/runs/configs")
   find_program(JOINTLY_MPIRUN NAMES mpirun mpiexec REQUIRED)
   add_test(NAME islands_on_two_ranks COMMAND ${JOINTLY_MPIRUN} -n 2 --oversubscribe $<TARGET_FILE:jointly_island_tests>)
-  set_tests_properties(islands_on_two_ranks PROPERTIES TIMEOUT 300
-    ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
+  add_test(NAME islands_cli COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/mpi/islands_cli.sh ${JOINTLY_MPIRUN}
+    $<TARGET_FILE:jointly> ${CMAKE_CURRENT_SOURCE_DIR}/data/islands_smoke.json)
+  set_tests_properties(islands_on_two_ranks islands_cli PROPERTIES TIMEOUT 300 RUN_SERIAL ON
+    ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
 else()
-  add_test(NAME islands_on_two_ranks COMMAND sh -c "echo 'skipped: built without MPI (scripts/setup installs libopenmpi-dev)'; exit 77")
-  set_tests_properties(islands_on_two_ranks PROPERTIES SKIP_RETURN_CODE 77)
+  foreach(name islands_on_two_ranks islands_cli)
+    add_test(NAME ${name} COMMAND sh -c "echo 'skipped: built without MPI (scripts/setup installs libopenmpi-dev)'; exit 77")
+    set_tests_properties(${name} PROPERTIES SKIP_RETURN_CODE 77)
+  endforeach()
 endif()

@@ -1,5 +1,7 @@
 #include <jointly/evolve/ga.hpp>
 
+#include <jointly/evolve/islands.hpp>
+
 #include <jointly/core/error.hpp>
 
 #include <algorithm>
@@ -124,6 +126,10 @@ void Ga::step(int threads) {
   recorded(s.history.back());
 }
 
+int Ga::immigrate(std::vector<Individual> arrivals, int count) {
+  return take_migrants(state_.population, std::move(arrivals), count);
+}
+
 long Ga::evaluations_after(long generation) const {
   const int per_generation = settings_.population - (problem_.resamples() ? 0 : elite_count(settings_));
   return settings_.population + generation * per_generation;
@@ -156,14 +162,7 @@ GaState ga_state_from_json(const Json& j, const std::string& where) {
   const std::string population_where = key_path(where, "population");
   const Json& population = array(required(j, "population", where), population_where, "individuals");
   for (std::size_t k = 0; k < population.size(); ++k) {
-    const std::string at = key_path(population_where, "[" + std::to_string(k) + "]");
-    require_object(population[k], at, {"genes", "evaluation"});
-    const std::string genes_where = key_path(at, "genes");
-    Individual i;
-    for (const Json& g : array(required(population[k], "genes", at), genes_where, "numbers"))
-      i.genes.push_back(finite_number(g, genes_where + "[" + std::to_string(i.genes.size()) + "]"));
-    i.evaluation = evaluation_from_json(required(population[k], "evaluation", at), key_path(at, "evaluation"));
-    s.population.push_back(std::move(i));
+    s.population.push_back(individual_from_json(population[k], key_path(population_where, "[" + std::to_string(k) + "]")));
   }
   s.history = history_from_json(required(j, "history", where), key_path(where, "history"));
   return s;

@@ -45,6 +45,16 @@ Evaluation evaluation_from_json(const Json& j, const std::string& where) {
 
 Json individual_json(const Individual& i) { return {{"genes", i.genes}, {"evaluation", evaluation_state_json(i.evaluation)}}; }
 
+Individual individual_from_json(const Json& j, const std::string& where) {
+  require_object(j, where, {"genes", "evaluation"});
+  const std::string genes_where = key_path(where, "genes");
+  Individual i;
+  for (const Json& g : array(required(j, "genes", where), genes_where, "numbers"))
+    i.genes.push_back(finite_number(g, genes_where + "[" + std::to_string(i.genes.size()) + "]"));
+  i.evaluation = evaluation_from_json(required(j, "evaluation", where), key_path(where, "evaluation"));
+  return i;
+}
+
 Json history_json(const std::vector<GenerationRecord>& history) {
   Json j = Json::array();
   for (const GenerationRecord& r : history)

@@ -28,6 +28,7 @@ struct EvolveCommand {
   std::string out;
   bool resume = false;
   int pause_after = 0;
+  bool islands = false;
 };
 
 // What decides the result: the config less where it is written and how many threads run it.
@@ -85,34 +86,109 @@ void start_or_resume(Optimizer& optimizer, const RunConfig& c, const fs::path& c
   optimizer.start(c.threads);
 }
 
+// On islands every one resumes or none: an island whose checkpoint is refused stops the others
+// before they wait for it at the first migration.
+void start_or_resume_together(Optimizer& optimizer, const RunConfig& c, const fs::path& checkpoint, bool resume,
+                              const IslandNetwork& network) {
+  std::string refused;
+  try {
+    start_or_resume(optimizer, c, checkpoint, resume);
+  } catch (const InputError& e) {
+    refused = e.what();
+  }
+  if (!network.all(refused.empty()))
+    throw InputError(refused.empty() ? "--resume: another island's checkpoint was refused" : refused);
+}
+
+std::string islands_csv(const std::vector<IslandReport>& reports) {
+  std::ostringstream s;
+  s.precision(17);
+  s << "island,generation,evaluations,best_fitness,mean_fitness,migrants_in,migrants_out\n";
+  for (std::size_t k = 0; k < reports.size(); ++k) {
+    auto migration = reports[k].migrations.begin();
+    for (const GenerationRecord& r : reports[k].history) {
+      int in = 0, out = 0;
+      if (migration != reports[k].migrations.end() && migration->generation == r.generation) {
+        in = migration->in;
+        out = migration->out;
+        ++migration;
+      }
+      s << k << ',' << r.generation << ',' << r.evaluations << ',' << r.best << ',' << r.mean << ',' << in << ',' << out << '\n';
+    }
+  }
+  return s.str();
+}
+
+// The files of a finished run, written together; on islands by rank 0, for the best island.
+struct RunResult {
+  const Individual& champion;
+  const std::vector<GenerationRecord>& history;
+  std::optional<std::size_t> island;
+  std::string islands_csv;
+};
+
+void write_result(const Robot& robot, const RunConfig& c, const GainProblem& problem, const fs::path& dir, const RunResult& r) {
+  Json alpha = alpha_json(robot, c, problem, r.champion);
+  std::vector<OutputFile> files = {{(dir / "history.csv").string(), history_csv(r.history)}};
+  if (r.island) {
+    alpha["island"] = *r.island;
+    files.push_back({(dir / "islands.csv").string(), r.islands_csv});
+  }
+  const std::string alpha_path = (dir / "alpha.json").string();
+  files.push_back({alpha_path, json_output_text(alpha, alpha_path)});
+  write_files_atomically(files);
+  std::cout << "champion " << fitness_name(c.fitness) << " fitness " << r.champion.evaluation.fitness << " ("
+            << r.champion.evaluation.reached << "/" << r.champion.evaluation.episodes << " episodes reached"
+            << (r.island ? ", island " + std::to_string(*r.island) : std::string()) << "); wrote " << alpha_path
+            << (r.island ? ", history.csv and islands.csv\n" : " and history.csv\n");
+}
+
 void run(EvolveCommand cmd) {
   RunConfig c = read_run_config(cmd.config_file);
   if (cmd.seed) c.seed = *cmd.seed;
   if (cmd.threads) c.threads = *cmd.threads;
   if (!cmd.out.empty()) c.output = cmd.out;
   if (cmd.pause_after > 0 && c.optimizer != "ga") throw InputError("--pause-after: only the GA can be paused and resumed");
+  if (cmd.islands && !IslandNetwork::compiled_in())
+    throw InputError("--islands: this jointly was built without MPI (scripts/setup installs libopenmpi-dev; rebuild)");
   const Robot robot = load_robot(c.robot, c.profile.empty() ? std::nullopt : std::optional(c.profile));
   GainProblem gain_problem(Evaluator(robot, c.scenario, c.fitness), c.gene_min, c.gene_max);
   const Genes start = gain_problem.genes(robot.default_gains);
-  const std::unique_ptr<Optimizer> optimizer = make_optimizer(c, std::move(gain_problem), start);
+  std::optional<IslandNetwork> network;
+  if (cmd.islands) network.emplace();
+  const Island* island = nullptr;
+  std::unique_ptr<Optimizer> optimizer;
+  if (network) {
+    std::unique_ptr<Island> own = make_island(c, std::move(gain_problem), start, *network);
+    island = own.get();
+    optimizer = polished(c, std::move(own));
+  } else {
+    optimizer = make_optimizer(c, std::move(gain_problem), start);
+  }
+  const bool leader = !network || network->rank() == 0;  // prints progress and writes the results
   const fs::path dir(c.output);
   std::error_code ec;
   fs::create_directories(dir, ec);
   if (ec) throw InputError(c.output + ": cannot create the output directory");
   check_writable_directory(c.output);  // before the first evaluation, not at the first checkpoint
 
-  const fs::path checkpoint = dir / "checkpoint.json";
+  const fs::path checkpoint =
+      dir / (network ? "checkpoint-island-" + std::to_string(network->rank()) + ".json" : std::string("checkpoint.json"));
   auto save = [&] { write_json_atomically(checkpoint.string(), checkpoint_json(*optimizer, result_config(c))); };
   ProgressBar bar(optimizer->budget());
-  start_or_resume(*optimizer, c, checkpoint, cmd.resume);
+  if (network)
+    start_or_resume_together(*optimizer, c, checkpoint, cmd.resume, *network);
+  else
+    start_or_resume(*optimizer, c, checkpoint, cmd.resume);
   const long evaluations_before = optimizer->evaluations();
-  if (!optimizer->history().empty()) bar.update(evaluations_before, fitness_detail(optimizer->history().back(), 0));
+  if (leader && !optimizer->history().empty()) bar.update(evaluations_before, fitness_detail(optimizer->history().back(), 0));
   optimizer->on_record([&](const GenerationRecord& r) {
-    bar.update(r.evaluations, fitness_detail(r, bar.rate(r.evaluations - evaluations_before)));
+    if (leader) bar.update(r.evaluations, fitness_detail(r, bar.rate(r.evaluations - evaluations_before)));
   });
   for (int steps = 0; !optimizer->finished(); ++steps) {
     if (cmd.pause_after > 0 && steps == cmd.pause_after) {
       save();
+      if (!leader) return;
       bar.finish();
       std::cerr << "paused at generation " << optimizer->history().back().generation << "; continue with --resume\n";
       return;
@@ -121,16 +197,17 @@ void run(EvolveCommand cmd) {
     const int generation = optimizer->history().back().generation;
     if (optimizer->pausable() && c.checkpoint_every > 0 && generation % c.checkpoint_every == 0) save();
   }
-  bar.finish();
+  if (leader) bar.finish();
   if (optimizer->pausable()) save();
-  const Individual& champion = optimizer->champion();
   const GainProblem& problem = *optimizer->problem().extract<GainProblem>();
-  const std::string alpha_path = (dir / "alpha.json").string();
-  write_files_atomically({{(dir / "history.csv").string(), history_csv(optimizer->history())},
-                          {alpha_path, json_output_text(alpha_json(robot, c, problem, champion), alpha_path)}});
-  std::cout << "champion " << fitness_name(c.fitness) << " fitness " << champion.evaluation.fitness << " ("
-            << champion.evaluation.reached << "/" << champion.evaluation.episodes << " episodes reached); wrote "
-            << alpha_path << " and history.csv\n";
+  if (!network) {
+    write_result(robot, c, problem, dir, {optimizer->champion(), optimizer->history(), std::nullopt, ""});
+    return;
+  }
+  const std::vector<IslandReport> reports = gather_reports(*network, *optimizer, island->migrations());
+  if (!leader) return;
+  const std::size_t best = best_island(reports);
+  write_result(robot, c, problem, dir, {reports[best].champion, reports[best].history, best, islands_csv(reports)});
 }
 
 }  // namespace
@@ -146,6 +223,8 @@ void add_evolve_command(CLI::App& app) {
   cmd->add_flag("--resume", options->resume, "continue from the output directory's checkpoint");
   cmd->add_option("--pause-after", options->pause_after, "stop after N generations, leaving a checkpoint to --resume")
       ->check(integer_from(1, kMaxGenerations));
+  cmd->add_flag("--islands", options->islands,
+                "one island per MPI rank (run under mpirun), migrating as the config's \"migration\" says");
   cmd->callback([options] { run(*options); });
 }
 

@@ -49,11 +49,22 @@ void read_optimizer(const Json& o, const std::string& where, RunConfig& c) {
   read_integer(o, "polish_evaluations", where, 1, kMaxEvaluations, c.polish_evaluations);
 }
 
+void read_migration(const Json& m, const std::string& where, MigrationSettings& migration) {
+  require_object(m, where, {"every", "count", "topology"});
+  read_integer(m, "every", where, 0, kMaxGenerations, migration.every);
+  read_integer(m, "count", where, 0, kMaxPopulation, migration.count);
+  if (!m.contains("topology")) return;
+  const std::string name = text(m["topology"], key_path(where, "topology"));
+  const std::optional<Topology> topology = topology_named(name);
+  if (!topology) throw InputError(key_path(where, "topology") + ": unknown topology '" + name + "' (ring or full)");
+  migration.topology = *topology;
+}
+
 }  // namespace
 
 RunConfig parse_run_config(const Json& json, const std::string& where, const std::string& dir) {
   require_object(json, where, {"robot", "profile", "scenario", "fitness", "optimizer", "population", "generations",
-                               "gene_bounds", "seed", "threads", "output", "checkpoint_every"});
+                               "gene_bounds", "seed", "threads", "output", "checkpoint_every", "migration"});
   RunConfig c;
   c.source = json;
   if (json.contains("robot")) c.robot = relative_to(dir, text(json["robot"], key_path(where, "robot")));
@@ -74,6 +85,10 @@ RunConfig parse_run_config(const Json& json, const std::string& where, const std
   if (json.contains("optimizer")) read_optimizer(json["optimizer"], key_path(where, "optimizer"), c);
   read_integer(json, "population", where, 2, kMaxPopulation, c.ga.population);
   read_integer(json, "generations", where, 0, kMaxGenerations, c.ga.generations);
+  if (json.contains("migration")) read_migration(json["migration"], key_path(where, "migration"), c.migration);
+  if (c.migration.count > c.ga.population)
+    throw InputError(key_path(where, "migration.count") + ": " + std::to_string(c.migration.count) +
+                     " migrants from a population of " + std::to_string(c.ga.population));
   if (c.ga.elites > c.ga.population)
     throw InputError(key_path(where, "optimizer.elites") + ": " + std::to_string(c.ga.elites) +
                      " elites in a population of " + std::to_string(c.ga.population));
@@ -92,14 +107,20 @@ RunConfig parse_run_config(const Json& json, const std::string& where, const std
   return c;
 }
 
-std::unique_ptr<Optimizer> make_optimizer(const RunConfig& c, Problem problem, const Genes& start) {
-  std::unique_ptr<Optimizer> optimizer;
-  if (c.optimizer == "ga")
-    optimizer = std::make_unique<Ga>(std::move(problem), c.ga, c.seed, std::vector<Genes>{start});
-  else
-    optimizer = std::make_unique<NloptOptimizer>(std::move(problem), c.nlopt, c.seed, start, c.ga.population);
+std::unique_ptr<Optimizer> polished(const RunConfig& c, std::unique_ptr<Optimizer> optimizer) {
   if (c.polish.empty()) return optimizer;
   return std::make_unique<Polished>(std::move(optimizer), c.polish, c.polish_evaluations);
+}
+
+std::unique_ptr<Optimizer> make_optimizer(const RunConfig& c, Problem problem, const Genes& start) {
+  if (c.optimizer == "ga") return polished(c, std::make_unique<Ga>(std::move(problem), c.ga, c.seed, std::vector<Genes>{start}));
+  return polished(c, std::make_unique<NloptOptimizer>(std::move(problem), c.nlopt, c.seed, start, c.ga.population));
+}
+
+std::unique_ptr<Island> make_island(const RunConfig& c, Problem problem, const Genes& start, const IslandNetwork& network) {
+  if (c.optimizer != "ga") throw InputError("--islands: only the GA has a population to migrate (the config's optimizer is " + c.optimizer + ")");
+  Ga ga(std::move(problem), c.ga, island_seed(c.seed, network.rank()), {start});
+  return std::make_unique<Island>(std::move(ga), network, c.migration);
 }
 
 RunConfig read_run_config(const std::string& path) {

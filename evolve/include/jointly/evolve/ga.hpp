@@ -58,6 +58,9 @@ class Ga final : public Optimizer {
   const std::vector<GenerationRecord>& history() const override { return state_.history; }
   long budget() const override;
   const GaState& state() const { return state_; }
+  // The best `count` of `arrivals` (individuals evaluated elsewhere on the same problem, such as
+  // another island's) replace the worst of the population, which stays sorted; how many did.
+  int immigrate(std::vector<Individual> arrivals, int count);
   const GaSettings& settings() const { return settings_; }
 
   bool pausable() const override { return true; }

@@ -4,10 +4,12 @@
 // worst with the best of what it receives.
 #pragma once
 
+#include <jointly/evolve/ga.hpp>
 #include <jointly/evolve/island_network.hpp>
 #include <jointly/evolve/problem.hpp>
 
 #include <cstdint>
+#include <string>
 #include <vector>
 
 namespace jointly {
@@ -32,5 +34,64 @@ std::vector<Individual> emigrants(const std::vector<Individual>& sorted, int cou
 // replace the worst of `sorted`, which stays sorted champion first (ties keep residents ahead of
 // newcomers). Returns how many were taken in.
 int take_migrants(std::vector<Individual>& sorted, std::vector<Individual> arrivals, int count);
+
+// Migrants counted after a generation: how many this island took in and how many it sent.
+struct MigrationRecord {
+  int generation = 0;
+  int in = 0;
+  int out = 0;
+};
+
+inline constexpr const char* kIslandCheckpointFormat = "jointly-island-checkpoint-1";
+
+// One island of an island-model run (pagmo's island, on MPI): a GA that, after every generation
+// the migration settings name, sends copies of its best to its destinations over `network` and
+// takes the best of what its sources sent in place of its worst. Migration happens at generation
+// barriers, in rank order, so the run depends on the seed and the number of islands only, never
+// on message timing or threads. Every island of a run must step in lockstep (the exchange is a
+// collective); its GA's seed should be island_seed(run seed, rank).
+class Island final : public Optimizer {
+ public:
+  Island(Ga ga, const IslandNetwork& network, MigrationSettings migration);
+
+  std::string name() const override { return ga_.name() + " island " + std::to_string(network_.rank()); }
+  void start(int threads) override;
+  bool finished() const override { return ga_.finished(); }
+  void step(int threads) override;  // a generation, then the migration that follows it, if any
+  const Problem& problem() const override { return ga_.problem(); }
+  const Individual& champion() const override { return ga_.champion(); }
+  const std::vector<GenerationRecord>& history() const override { return ga_.history(); }
+  long budget() const override { return ga_.budget(); }
+  const std::vector<MigrationRecord>& migrations() const { return migrations_; }
+
+  bool pausable() const override { return true; }
+  std::string format() const override { return kIslandCheckpointFormat; }
+  // The GA's state with the island's place in the run and its migrations; restore() refuses a
+  // state written by another island or under another number of islands.
+  Json state_json() const override;
+  void restore(const Json& state, const std::string& where) override;
+
+ private:
+  void migrate();
+
+  Ga ga_;
+  const IslandNetwork& network_;
+  MigrationSettings migration_;
+  std::vector<MigrationRecord> migrations_;
+};
+
+// What rank 0 learns of every island at the end of a run (IslandNetwork::gather).
+struct IslandReport {
+  Individual champion;
+  std::vector<GenerationRecord> history;
+  std::vector<MigrationRecord> migrations;
+};
+
+// Rank 0 gets every island's report, in rank order; the others an empty list. A collective.
+std::vector<IslandReport> gather_reports(const IslandNetwork& network, const Optimizer& optimizer,
+                                         const std::vector<MigrationRecord>& migrations);
+
+// The island whose champion is best (ties to the lower rank).
+std::size_t best_island(const std::vector<IslandReport>& reports);
 
 }  // namespace jointly

@@ -72,6 +72,8 @@ constexpr long long kMaxEpisodes = 1000000000;  // per evaluation, in a checkpoi
 Json evaluation_state_json(const Evaluation& e);
 Evaluation evaluation_from_json(const Json& j, const std::string& where);
 Json individual_json(const Individual& i);
+// Genes (finite numbers) and evaluation; the number of genes and their bounds are the caller's to check.
+Individual individual_from_json(const Json& j, const std::string& where);
 Json history_json(const std::vector<GenerationRecord>& history);
 std::vector<GenerationRecord> history_from_json(const Json& j, const std::string& where);
 

@@ -18,18 +18,22 @@
 //   "gene_bounds": [-4, 0],                       log10 of the smallest and largest gain
 //   "seed": 1, "threads": 2,
 //   "output": "out/energy",                       relative to the working directory
-//   "checkpoint_every": 5                         generations (GA only); 0: never
+//   "checkpoint_every": 5,                        generations (GA only); 0: never
+//   "migration": {"every": 5, "count": 2,         for `evolve --islands` (MPI): every `every`
+//                 "topology": "ring" | "full"}    generations each island sends its `count` best
 // }
 //
 // Ranges (integers are read at full width, never narrowed):
 //   population 2 to 10000; elites 0 to population; tournament 1 to 1000;
 //   generations, stall_generations, checkpoint_every 0 to 100000;
 //   max_evaluations 0 to 10^12, polish_evaluations 1 to 10^12;
+//   migration.every 0 (never) to 100000, migration.count 0 to population;
 //   crossover_rate, mutation_rate, mutation_sigma 0 to 1; gene_bounds within [-12, 3] (gains up
 //   to kMaxGain); seed 0 to 2^63 - 1; threads 1 to 256.
 #pragma once
 
 #include <jointly/evolve/ga.hpp>
+#include <jointly/evolve/islands.hpp>
 #include <jointly/evolve/nlopt_optimizer.hpp>
 #include <jointly/fitness/fitness.hpp>
 #include <jointly/robots/json_input.hpp>
@@ -64,6 +68,7 @@ struct RunConfig {
   int threads = 1;
   std::string output = "out/run";
   int checkpoint_every = 5;
+  MigrationSettings migration;
   Json source;  // the config as read (scenario inlined), kept in alpha.json
 };
 
@@ -74,5 +79,11 @@ RunConfig parse_run_config(const Json& json, const std::string& where, const std
 // The config's optimiser on `problem`, from `start` (the default gains' genes: the GA's first
 // population holds them, NLopt starts there), wrapped in its polish if it names one.
 std::unique_ptr<Optimizer> make_optimizer(const RunConfig& c, Problem problem, const Genes& start);
+// Island `network.rank()` of an island-model run: the config's GA (only a GA has a population to
+// migrate), seeded with island_seed(seed, rank), migrating as the config's `migration` says. Not
+// polished: polished() wraps it.
+std::unique_ptr<Island> make_island(const RunConfig& c, Problem problem, const Genes& start, const IslandNetwork& network);
+// `optimizer` wrapped in the config's polish, if it names one.
+std::unique_ptr<Optimizer> polished(const RunConfig& c, std::unique_ptr<Optimizer> optimizer);
 
 }  // namespace jointly

@@ -1,0 +1,135 @@
+// Islands of a GA on two MPI ranks: what migrates, determinism, resume, and what migration buys.
+#include "island_test_support.hpp"
+
+#include <jointly/core/error.hpp>
+#include <jointly/evolve/gain_problem.hpp>
+#include <jointly/evolve/islands.hpp>
+#include <jointly/robots/robot.hpp>
+#include <jointly/runs/run_config.hpp>
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+
+namespace jointly::test {
+namespace {
+
+struct Sphere {
+  std::size_t dimension() const { return 4; }
+  double lower() const { return -5; }
+  double upper() const { return 5; }
+  Evaluation evaluate(const Genes& x) const {
+    Evaluation e;
+    for (double v : x) e.fitness += v * v;
+    return e;
+  }
+};
+
+Island sphere_island(int generations, MigrationSettings migration) {
+  GaSettings s;
+  s.population = 10;
+  s.generations = generations;
+  return Island(Ga(Sphere{}, s, island_seed(7, network().rank())), network(), migration);
+}
+
+Island run_to_end(Island island, int threads) {
+  island.start(threads);
+  while (!island.finished()) island.step(threads);
+  return island;
+}
+
+// The state of island `rank - 1` (on a ring of two: the other one), on every island.
+Json previous_islands_state(const Island& island) {
+  return Json::parse(network().exchange(island.state_json().dump(), Topology::ring).at(0));
+}
+
+std::vector<Individual> population_of(const Json& state) {
+  std::vector<Individual> population;
+  for (const Json& i : state.at("ga").at("population")) population.push_back(individual_from_json(i, "population"));
+  return population;
+}
+
+TEST(Island, MigrantsAreTheSendersBestAndReplaceTheReceiversWorst) {
+  Island island = sphere_island(3, {1, 1, Topology::ring});
+  island.start(1);
+  island.step(1);  // a generation, then one migrant each way
+  ASSERT_EQ(island.migrations().size(), 1u);
+  EXPECT_EQ(island.migrations()[0].generation, 1);
+  EXPECT_EQ(island.migrations()[0].in, 1);
+  EXPECT_EQ(island.migrations()[0].out, 1);
+  // The sender's best of generation 1 (its record was made before the migration) is now in this
+  // island's population: islands of different seeds share no genes otherwise.
+  const Json sender = previous_islands_state(island);
+  const double sender_best = sender.at("ga").at("history").back().at("best").get<double>();
+  const std::vector<Individual> theirs = population_of(sender);
+  const auto best = std::find_if(theirs.begin(), theirs.end(),
+                                 [&](const Individual& i) { return i.evaluation.fitness == sender_best; });
+  ASSERT_NE(best, theirs.end());
+  const std::vector<Individual> mine = population_of(island.state_json());
+  EXPECT_TRUE(std::any_of(mine.begin(), mine.end(), [&](const Individual& i) { return i.genes == best->genes; }));
+  EXPECT_TRUE(std::is_sorted(mine.begin(), mine.end(), [](const Individual& a, const Individual& b) {
+    return a.evaluation.fitness < b.evaluation.fitness;
+  }));
+}
+
+TEST(Island, TheSameRunGivesTheSameBitsOnOneAndTwoThreads) {
+  const MigrationSettings full{2, 2, Topology::full};
+  EXPECT_EQ(run_to_end(sphere_island(8, full), 1).state_json().dump(), run_to_end(sphere_island(8, full), 2).state_json().dump());
+}
+
+TEST(Island, AResumedIslandEndsWhereAnUninterruptedOneDoes) {
+  const MigrationSettings ring{2, 2, Topology::ring};
+  const std::string uninterrupted = run_to_end(sphere_island(8, ring), 1).state_json().dump();
+  Island first = sphere_island(8, ring);
+  first.start(1);
+  for (int g = 0; g < 3; ++g) first.step(1);  // paused between two migrations
+  Island resumed = sphere_island(8, ring);
+  resumed.restore(Json::parse(first.state_json().dump()), "checkpoint");
+  while (!resumed.finished()) resumed.step(1);
+  EXPECT_EQ(resumed.state_json().dump(), uninterrupted);
+}
+
+TEST(Island, RefusesTheCheckpointOfAnotherIslandOrIslandCount) {
+  Island island = sphere_island(4, {2, 2, Topology::ring});
+  island.start(1);
+  Json other_count = island.state_json();
+  other_count["islands"] = 3;
+  try {
+    sphere_island(4, {2, 2, Topology::ring}).restore(other_count, "c.json");
+    ADD_FAILURE() << "a checkpoint of 3 islands was accepted on 2";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("mpirun -n 3"), std::string::npos) << e.what();
+  }
+  Json other_island = island.state_json();
+  other_island["island"] = 1 - network().rank();
+  EXPECT_THROW(sphere_island(4, {2, 2, Topology::ring}).restore(other_island, "c.json"), InputError);
+}
+
+// The smoke preset on 2 islands, from its seed 3: the best champion over both islands, on rank 0
+// (which gathers them), with migration every `every` generations or never.
+double best_of_islands(int every) {
+  RunConfig c = read_run_config(std::string(JOINTLY_CONFIGS) + "/smoke.json");
+  c.seed = 3;
+  c.migration = {every, 2, Topology::ring};
+  const Robot robot = load_robot("hrp2");
+  GainProblem problem(Evaluator(robot, c.scenario, c.fitness), c.gene_min, c.gene_max);
+  const Genes start = problem.genes(robot.default_gains);
+  std::unique_ptr<Island> island = make_island(c, std::move(problem), start, network());
+  island->start(1);
+  while (!island->finished()) island->step(1);
+  const std::vector<IslandReport> reports = gather_reports(network(), *island, island->migrations());
+  return reports.empty() ? 0 : reports[best_island(reports)].champion.evaluation.fitness;
+}
+
+// Measured on this build: 170.5 J with migration against 188.7 J without; over seeds 1 to 5 the
+// README's table (migration never worse, better on three).
+TEST(Island, MigrationBeatsIsolationOnTheSmokePreset) {
+  const double with_migration = best_of_islands(2);
+  const double isolated = best_of_islands(0);
+  if (network().rank() == 0) {
+    EXPECT_LT(with_migration, 0.95 * isolated) << with_migration << " J against " << isolated << " J";
+  }
+}
+
+}  // namespace
+}  // namespace jointly::test
