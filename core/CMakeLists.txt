@@ -1,5 +1,7 @@
 add_library(jointly_core
   src/agents.cpp
+  src/clearance.cpp
+  src/collision.cpp
   src/controller.cpp
   src/episode.cpp
   src/hold.cpp

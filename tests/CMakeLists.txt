@@ -3,6 +3,11 @@ file(GLOB test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
 add_executable(jointly_tests ${test_sources} support/kdl_tree.cpp)
 target_include_directories(jointly_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(jointly_tests PRIVATE jointly_runs orocos-kdl GTest::gtest_main)
+# FCL is the collision oracle, for the tests only (as KDL is the kinematics one). Its pkg-config
+# file asks for -std=c++11, so only its include directories and libraries are taken.
+pkg_check_modules(FCL REQUIRED fcl)
+target_include_directories(jointly_tests SYSTEM PRIVATE ${FCL_INCLUDE_DIRS})
+target_link_libraries(jointly_tests PRIVATE ${FCL_LINK_LIBRARIES})
 target_compile_definitions(jointly_tests PRIVATE
   JOINTLY_SHARED_DIR="${CMAKE_SOURCE_DIR}/../shared"
   JOINTLY_CLI="$<TARGET_FILE:jointly>"

@@ -18,11 +18,12 @@ Controller make_controller(const Model& model, BodyPoint hand, SupportPolygon su
   if (gains.alpha_target.size() != n || gains.alpha_com.size() != n)
     throw std::invalid_argument("gains do not match the model's joints");
   return {hand, std::move(support), make_holds(model, std::move(holds)), std::move(gains),
-          std::vector<char>(model.size(), 0), period};
+          std::vector<char>(model.size(), 0), period, CollisionModel{}, ClearanceOptions{}};
 }
 
 CycleState make_cycle_state(const Model& model, const Eigen::VectorXd& q) {
-  CycleState s{make_data(model), make_agent_data(model), make_holds_data(model), make_speed_data(model)};
+  CycleState s{make_data(model), make_agent_data(model), make_holds_data(model), make_speed_data(model),
+               make_clearance_data(model)};
   set_configuration(model, s.kinematics, q);
   forward_kinematics(model, s.kinematics);
   return s;
@@ -30,6 +31,7 @@ CycleState make_cycle_state(const Model& model, const Eigen::VectorXd& q) {
 
 void sense(const Model& model, const Controller& controller, const Vec3& target, CycleState& state) {
   agents_sense(model, state.kinematics, controller.hand, controller.support, target, controller.period, state.agents);
+  sense_clearance(model, controller.collision, controller.clearance, state.kinematics, state.clearance);
   measure_holds(model, state.kinematics, controller.holds, state.holds);
 }
 
@@ -118,6 +120,8 @@ void step(const Model& model, const Controller& controller, CycleState& state) {
   AgentData& a = state.agents;
   const double gamma = a.shared.balance ? target_share(a.shared.support) : 1.0;
   const Eigen::VectorXd& speed_gain = state.speed.gain;
+  const double clear = state.clearance.priority;
+  const double clearance_weight = gamma * clear * controller.clearance.gain;
   for (int i = 0; i < model.size(); ++i) {
     const bool free = !controller.locked[i] && !controller.holds.held[i];
     if (!free) {
@@ -125,11 +129,12 @@ void step(const Model& model, const Controller& controller, CycleState& state) {
       continue;
     }
     // K_s,i multiplies alpha_i (section 5.3), hence the whole of eq. 4, before the limits.
-    const double target_part = -gamma * speed_gain[i] * controller.gains.alpha_target[i] * a.grad_target[i];
+    const double target_part = -gamma * (1 - clear) * speed_gain[i] * controller.gains.alpha_target[i] * a.grad_target[i];
     const double com_part = -(1 - gamma) * speed_gain[i] * controller.gains.alpha_com[i] * a.grad_com[i];
+    const double clearance_part = -clearance_weight * state.clearance.gradient[i];
     a.step[i] = agent_step(model.joints[i], state.kinematics.q[i],
-                           damped_target_part(target_part, a.last_target_part[i], a.step_scale[i]), com_part,
-                           controller.period);
+                           damped_target_part(target_part, a.last_target_part[i], a.step_scale[i]),
+                           com_part + clearance_part, controller.period);
   }
   if (state.speed.active) state.speed.asked = a.step;
   step_holding_feet(model, controller.holds, controller.locked, controller.period, state.kinematics, state.holds, a.step);

@@ -12,6 +12,7 @@ std::string_view outcome_name(Outcome outcome) {
     case Outcome::fell: return "fell";
     case Outcome::stalled: return "stalled";
     case Outcome::cycle_limit: return "cycle_limit";
+    case Outcome::collided: return "collided";
   }
   return "unknown";
 }
@@ -23,7 +24,8 @@ CycleRecord record_of(const CycleState& s, std::size_t waypoint) {
   const SpeedData& sp = s.speed;
   return {s.kinematics.q, sh.hand, sh.com, sh.balance ? sh.support.gamma : 1.0, sh.target_distance,
           sh.com_distance, sh.support.edge_distance, static_cast<int>(waypoint), sh.hand_velocity.norm(),
-          sp.active ? sp.desired : 0.0, sp.active ? sp.gain : Eigen::VectorXd()};
+          sp.active ? sp.desired : 0.0, sp.active ? sp.gain : Eigen::VectorXd(), s.clearance.min_obstacle,
+          s.clearance.min_self};
 }
 
 // beyond[k]: the length of the path from waypoint k through the later ones to the target.
@@ -58,6 +60,7 @@ Episode run_episode(const Model& model, const Controller& controller, const Eige
   std::size_t active = 0;
   Episode e;
   CycleState state = make_cycle_state(model, q0);
+  state.clearance.obstacles = task.obstacles;
   const SharedState& shared = state.agents.shared;
   state.speed.active = task.speed.shape != SpeedProfile::Shape::none;
   state.speed.mode = task.speed.mode;
@@ -84,6 +87,12 @@ Episode run_episode(const Model& model, const Controller& controller, const Eige
     e.final_distance = to_go;
     if (shared.balance && shared.support.edge_distance < 0) {
       e.outcome = Outcome::fell;
+      break;
+    }
+    e.min_clearance_obstacles = std::min(e.min_clearance_obstacles, state.clearance.min_obstacle);
+    e.min_clearance_self = std::min(e.min_clearance_self, state.clearance.min_self);
+    if (std::min(state.clearance.min_obstacle, state.clearance.min_self) < 0) {
+      e.outcome = Outcome::collided;
       break;
     }
     if (active == last && shared.target_distance < options.tolerance) {

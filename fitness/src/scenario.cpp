@@ -37,7 +37,7 @@ void read_targets_and_tasks(const Json& json, const std::string& where, Scenario
 }  // namespace
 
 Scenario read_scenario(const Json& json, const std::string& where) {
-  require_object(json, where, {"name", "start_posture", "targets", "tasks", "failure_sets", "max_cycles", "tolerance", "speed"});
+  require_object(json, where, {"name", "start_posture", "targets", "tasks", "failure_sets", "max_cycles", "tolerance", "speed", "obstacles"});
   Scenario s;
   s.source = where;
   if (json.contains("name")) s.name = text(json["name"], key_path(where, "name"));
@@ -60,6 +60,7 @@ Scenario read_scenario(const Json& json, const std::string& where) {
   if (json.contains("tolerance"))
     s.episode.tolerance = number_within(json["tolerance"], key_path(where, "tolerance"), kMinTolerance, kMaxLength);
   if (json.contains("speed")) s.speed = read_speed_profile(json["speed"], key_path(where, "speed"));
+  if (json.contains("obstacles")) s.obstacles = read_obstacles(json["obstacles"], key_path(where, "obstacles"));
   return s;
 }
 
@@ -75,6 +76,7 @@ Json scenario_json(const Scenario& s) {
   }
   if (!s.start_posture.empty()) j["start_posture"] = s.start_posture;
   if (s.speed.shape != SpeedProfile::Shape::none) j["speed"] = speed_profile_json(s.speed);
+  if (!s.obstacles.empty()) j["obstacles"] = obstacles_json(s.obstacles);
   return j;
 }
 
@@ -83,14 +85,16 @@ std::vector<EpisodeSpec> scenario_episodes(const Robot& robot, const Scenario& s
   for (std::size_t k = 0; k < scenario.failure_sets.size(); ++k)
     sets.push_back(joint_indices(robot, scenario.failure_sets[k], key_path(scenario.source, "failure_sets[" + std::to_string(k) + "]")));
   // The scenario's speed profile for every target and every task that gives none.
-  auto at_scenario_speed = [&scenario](Task task) {
+  // And its obstacles besides the task's own.
+  auto in_scenario = [&scenario](Task task) {
     if (task.speed.shape == SpeedProfile::Shape::none) task.speed = scenario.speed;
+    task.obstacles.insert(task.obstacles.end(), scenario.obstacles.begin(), scenario.obstacles.end());
     return task;
   };
   std::vector<EpisodeSpec> episodes;
   for (const auto& failed : sets) {
-    for (const Vec3& t : scenario.targets) episodes.push_back({at_scenario_speed(point_task(t)), failed});
-    for (const Task& t : scenario.tasks) episodes.push_back({at_scenario_speed(t), failed});
+    for (const Vec3& t : scenario.targets) episodes.push_back({in_scenario(point_task(t)), failed});
+    for (const Task& t : scenario.tasks) episodes.push_back({in_scenario(t), failed});
   }
   return episodes;
 }

@@ -95,7 +95,7 @@ Json speed_profile_json(const SpeedProfile& p) {
 
 
 Task read_task(const Json& json, const std::string& where) {
-  require_object(json, where, {"waypoints", "curve", "switch_radius", "speed"});
+  require_object(json, where, {"waypoints", "curve", "switch_radius", "speed", "obstacles"});
   if (json.contains("waypoints") == json.contains("curve"))
     throw InputError(where + ": expected one of waypoints and curve, got " + shown(json));
   Task task;
@@ -103,13 +103,16 @@ Task read_task(const Json& json, const std::string& where) {
                                               : curve(json["curve"], key_path(where, "curve"));
   if (json.contains("switch_radius")) task.switch_radius = length(json, "switch_radius", where);
   if (json.contains("speed")) task.speed = read_speed_profile(json["speed"], key_path(where, "speed"));
+  if (json.contains("obstacles")) task.obstacles = read_obstacles(json["obstacles"], key_path(where, "obstacles"));
   return task;
 }
 
 Task load_task(const std::string& path) { return read_task(read_json_file(path), path); }
 
 Json task_json(const Task& task) {
-  return {{"waypoints", points_json(task.waypoints)}, {"switch_radius", task.switch_radius}, {"speed", speed_profile_json(task.speed)}};
+  Json j = {{"waypoints", points_json(task.waypoints)}, {"switch_radius", task.switch_radius}, {"speed", speed_profile_json(task.speed)}};
+  if (!task.obstacles.empty()) j["obstacles"] = obstacles_json(task.obstacles);
+  return j;
 }
 
 }  // namespace jointly

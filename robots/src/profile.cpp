@@ -2,10 +2,12 @@
 
 #include <jointly/core/error.hpp>
 #include <jointly/robots/builtin.hpp>
+#include <jointly/robots/shape_json.hpp>
 #include <jointly/robots/urdf.hpp>
 
 #include <algorithm>
 #include <cmath>
+#include <array>
 #include <filesystem>
 
 namespace jointly {
@@ -137,6 +139,71 @@ void place_world(const ProfileSource& p, Robot& robot) {
   robot.model.world_from_root = Frame{root_sole.rotation, mid}.inverse();
 }
 
+// The profile's shapes, over the URDF's primitive shapes of the links they do not name.
+std::vector<BodyShape> body_shapes(const ProfileSource& p, const urdf::ModelInterface& urdf, const std::string& source,
+                                   Robot& robot) {
+  std::vector<std::string> mesh_links;
+  std::vector<BodyShape> shapes = urdf_collision_shapes(urdf, robot.model, source, mesh_links);
+  const auto it = p.json.find("collision");
+  std::vector<BodyShape> given;
+  if (it != p.json.end() && it->contains("shapes")) {
+    const std::string where = key_path(key_path(p.where, "collision"), "shapes");
+    const Json& list = array((*it)["shapes"], where, "shapes");
+    if (list.size() > kMaxBodyShapes)
+      throw InputError(where + ": at most " + std::to_string(kMaxBodyShapes) + " shapes, got " + std::to_string(list.size()));
+    for (std::size_t k = 0; k < list.size(); ++k) {
+      const std::string at = key_path(where, "[" + std::to_string(k) + "]");
+      const Shape shape = read_shape(list[k], at, ShapeUse::body);
+      const std::string link_name = text(required(list[k], "link", at), key_path(at, "link"));
+      const LinkFrame& link = named_link(robot, link_name, key_path(at, "link"));
+      given.push_back({link.body, link_name, transformed(link.offset, shape)});
+    }
+  }
+  auto named = [&given](const std::string& link) {
+    return std::any_of(given.begin(), given.end(), [&link](const BodyShape& s) { return s.link == link; });
+  };
+  std::erase_if(shapes, [&named](const BodyShape& s) { return named(s.link); });
+  for (const std::string& link : mesh_links)
+    if (!named(link))
+      robot.warnings.push_back(source + ": link '" + link + "': mesh collision shape skipped (give the link capsules in the profile)");
+  shapes.insert(shapes.end(), given.begin(), given.end());
+  return shapes;
+}
+
+std::vector<std::array<int, 2>> excluded_bodies(const ProfileSource& p, const Robot& robot) {
+  std::vector<std::array<int, 2>> excluded;
+  const auto it = p.json.find("collision");
+  if (it == p.json.end() || !it->contains("exclude")) return excluded;
+  const std::string where = key_path(key_path(p.where, "collision"), "exclude");
+  const Json& list = array((*it)["exclude"], where, "[link, link] pairs");
+  for (std::size_t k = 0; k < list.size(); ++k) {
+    const std::string at = key_path(where, "[" + std::to_string(k) + "]");
+    const Json& pair = array(list[k], at, "links");
+    if (pair.size() != 2) throw InputError(at + ": expected [link, link], got " + shown(pair));
+    std::array<int, 2> bodies{};
+    for (int j = 0; j < 2; ++j) {
+      const std::string name = text(pair[j], key_path(at, "[" + std::to_string(j) + "]"));
+      bodies[j] = named_link(robot, name, key_path(at, "[" + std::to_string(j) + "]")).body;
+    }
+    excluded.push_back(bodies);
+  }
+  return excluded;
+}
+
+// Shapes, floor marks and the self-collision pairs of the start posture.
+void read_collision(const ProfileSource& p, const urdf::ModelInterface& urdf, const std::string& source, Robot& robot) {
+  if (const auto it = p.json.find("collision"); it != p.json.end())
+    require_object(*it, key_path(p.where, "collision"), {"shapes", "exclude"});
+  CollisionModel& c = robot.collision;
+  c.shapes = body_shapes(p, urdf, source, robot);
+  for (BodyShape& s : c.shapes)
+    for (const Sole& sole : robot.soles) s.on_floor = s.on_floor || robot.model.find_link(sole.link)->body == s.body;
+  Data data = make_data(robot.model);
+  set_configuration(robot.model, data, robot.postures.at(robot.start_posture));
+  forward_kinematics(robot.model, data);
+  c.self_pairs = self_collision_pairs(robot.model, data, c.shapes, excluded_bodies(p, robot));
+}
+
 ProfileSource profile_source(const std::string& robot, const std::optional<std::string>& path) {
   ProfileSource p;
   if (path) {
@@ -150,7 +217,7 @@ ProfileSource profile_source(const std::string& robot, const std::optional<std::
     return p;
   }
   require_object(p.json, p.where,
-                 {"name", "urdf", "hand", "soles", "world_posture", "start_posture", "postures", "default_gains"});
+                 {"name", "urdf", "hand", "soles", "world_posture", "start_posture", "postures", "default_gains", "collision"});
   return p;
 }
 
@@ -184,6 +251,7 @@ Robot load_robot(const std::string& robot_name, const std::optional<std::string>
   read_postures(p, robot);
   read_default_gains(p, robot);
   place_world(p, robot);
+  read_collision(p, *urdf, source, robot);
   return robot;
 }
 

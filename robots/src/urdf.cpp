@@ -48,7 +48,8 @@ constexpr NumericAttribute kNumericAttributes[] = {
     {"mass", "value", 1},  {"origin", "xyz", 3},   {"origin", "rpy", 3},   {"axis", "xyz", 3},
     {"inertia", "ixx", 1}, {"inertia", "ixy", 1},  {"inertia", "ixz", 1},  {"inertia", "iyy", 1},
     {"inertia", "iyz", 1}, {"inertia", "izz", 1},  {"limit", "lower", 1},  {"limit", "upper", 1},
-    {"limit", "velocity", 1}, {"limit", "effort", 1}};
+    {"limit", "velocity", 1}, {"limit", "effort", 1}, {"sphere", "radius", 1}, {"cylinder", "radius", 1},
+    {"cylinder", "length", 1}, {"box", "size", 3}};
 
 // urdfdom reads a number it cannot parse as 0, or drops its element: refuse it instead.
 void check_numbers(std::string_view element, std::string_view attribute, const std::string& value, const std::string& where) {
@@ -357,6 +358,57 @@ urdf::ModelInterfaceSharedPtr parse_urdf(const std::string& xml, const std::stri
 
 urdf::ModelInterfaceSharedPtr read_urdf_file(const std::string& path) {
   return parse_urdf(read_input_file(path, kMaxUrdfBytes), path);
+}
+
+namespace {
+
+// One <collision> element as a shape in its link's frame; false for a mesh.
+bool collision_shape(const urdf::Collision& c, const std::string& where, Shape& shape) {
+  const Frame origin = frame_of(c.origin);
+  auto length = [&where](double v, const char* what) {
+    check_within(v, 0, kMaxLength, where + " collision " + what);
+    return v;
+  };
+  switch (c.geometry->type) {
+    case urdf::Geometry::SPHERE:
+      shape = sphere(origin.translation, length(static_cast<const urdf::Sphere&>(*c.geometry).radius, "sphere radius"));
+      return true;
+    case urdf::Geometry::CYLINDER: {
+      const auto& cylinder = static_cast<const urdf::Cylinder&>(*c.geometry);
+      const Vec3 half = origin.rotation.col(2) * length(cylinder.length, "cylinder length") / 2;
+      shape = capsule(origin.translation - half, origin.translation + half, length(cylinder.radius, "cylinder radius"));
+      return true;
+    }
+    case urdf::Geometry::BOX: {
+      const urdf::Vector3& dim = static_cast<const urdf::Box&>(*c.geometry).dim;
+      shape = box(origin.translation, origin.rotation,
+                  Vec3(length(dim.x, "box size"), length(dim.y, "box size"), length(dim.z, "box size")) / 2);
+      return true;
+    }
+    default: return false;
+  }
+}
+
+}  // namespace
+
+std::vector<BodyShape> urdf_collision_shapes(const urdf::ModelInterface& urdf, const Model& model,
+                                             const std::string& source, std::vector<std::string>& mesh_links) {
+  std::vector<BodyShape> shapes;
+  for (const LinkFrame& link : model.links) {
+    const urdf::LinkConstSharedPtr l = urdf.getLink(link.name);
+    if (!l) continue;
+    bool mesh = false;
+    for (const urdf::CollisionSharedPtr& c : l->collision_array) {
+      Shape shape;
+      if (!c || !c->geometry) continue;
+      if (collision_shape(*c, source + ": link '" + link.name + "'", shape))
+        shapes.push_back({link.body, link.name, transformed(link.offset, shape)});
+      else
+        mesh = true;
+    }
+    if (mesh) mesh_links.push_back(link.name);
+  }
+  return shapes;
 }
 
 Model model_from_urdf(const urdf::ModelInterface& urdf, const std::string& source, const std::string& root_link) {

@@ -3,6 +3,7 @@
 #include <jointly/core/error.hpp>
 
 #include <cerrno>
+#include <iostream>
 #include <cmath>
 #include <cstdlib>
 
@@ -14,7 +15,9 @@ void add_robot_options(CLI::App& command, RobotOptions& options) {
 }
 
 Robot load_robot(const RobotOptions& options) {
-  return load_robot(options.robot, options.profile.empty() ? std::nullopt : std::optional(options.profile));
+  Robot robot = load_robot(options.robot, options.profile.empty() ? std::nullopt : std::optional(options.profile));
+  for (const std::string& warning : robot.warnings) std::cerr << "warning: " << warning << "\n";
+  return robot;
 }
 
 namespace {

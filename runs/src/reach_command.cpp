@@ -9,6 +9,7 @@
 #include <jointly/runs/commands.hpp>
 #include <jointly/runs/output.hpp>
 
+#include <cmath>
 #include <iostream>
 #include <memory>
 #include <sstream>
@@ -35,7 +36,12 @@ struct ReachCommand {
   EpisodeOptions episode;
   std::string out_file;
   bool json = false;
+  std::string self_collision = "on";
+  std::string avoidance = "on";
 };
+
+// A clearance for JSON: null where nothing was measured (JSON has no infinity).
+Json clearance_json(double clearance) { return std::isfinite(clearance) ? Json(clearance) : Json(nullptr); }
 
 // The profile the speed options ask for; a combination that says nothing sensible is an InputError.
 SpeedProfile speed_profile_of(const SpeedOptions& o) {
@@ -75,7 +81,9 @@ Json summary_json(const Robot& robot, const Task& task, const Episode& e, const 
             {"max_path_deviation", m.max_path_deviation},
             {"mean_path_deviation", m.mean_path_deviation},
             {"chatter", m.chatter},
-            {"chatter_worst_joint", m.chatter_worst_joint}};
+            {"chatter_worst_joint", m.chatter_worst_joint},
+            {"min_clearance_obstacles", clearance_json(e.min_clearance_obstacles)},
+            {"min_clearance_self", clearance_json(e.min_clearance_self)}};
   if (task.speed.shape != SpeedProfile::Shape::none) {
     j["speed"] = speed_profile_json(task.speed);
     j["speed_rms_error"] = m.speed_error;
@@ -123,6 +131,8 @@ Json trace_json(const Robot& robot, const Episode& e, SpeedProfile::Mode speed_m
                   {"support_margin", r.support_margin},
                   {"waypoint", r.waypoint},
                   {"hand_speed", r.hand_speed},
+                  {"clearance_obstacles", clearance_json(r.clearance_obstacles)},
+                  {"clearance_self", clearance_json(r.clearance_self)},
                   {"bodies", bodies}};
     if (r.speed_gain.size() > 0) {
       cycle["desired_speed"] = r.desired_speed;
@@ -144,7 +154,9 @@ void run(ReachCommand c) {
   const Gains gains = c.alpha_file.empty() ? robot.default_gains : read_gains(robot, c.alpha_file);
   const std::vector<int> failed = joint_indices(robot, c.failed, "--fail");
   const Eigen::VectorXd& q0 = posture(robot, c.posture.empty() ? robot.start_posture : c.posture, "--posture");
-  const Controller controller = stance_controller(robot, q0, gains, failed);
+  Controller controller = stance_controller(robot, q0, gains, failed);
+  controller.clearance.self_collision = c.self_collision == "on";
+  controller.clearance.avoid = c.avoidance == "on";
   c.episode.record = !c.out_file.empty();
   MetricsRecorder recorder(robot.model, controller.period, task);
   const Episode e = run_episode(robot.model, controller, q0, task, c.episode,
@@ -171,6 +183,9 @@ void run(ReachCommand c) {
             << " m, min support margin " << e.min_support_margin << " m\n"
             << "the held leg vetoed part of the step in " << e.vetoed_cycles << " cycles\n"
             << "chatter " << m.chatter << " reversals/s per joint, worst joint " << m.chatter_worst_joint << "/s\n";
+  if (std::isfinite(e.min_clearance_obstacles) || std::isfinite(e.min_clearance_self))
+    std::cout << "min clearance to obstacles " << summary["min_clearance_obstacles"].dump() << " m, between the robot's bodies "
+              << summary["min_clearance_self"].dump() << " m\n";
   if (task.waypoints.size() > 1)
     std::cout << "waypoints passed " << e.waypoints_passed << " of " << task.waypoints.size() << ", path deviation mean "
               << m.mean_path_deviation << " m, max " << m.max_path_deviation << " m\n";
@@ -186,7 +201,7 @@ void add_reach_command(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand("reach", "Run one episode: the agents move the hand to a target");
   add_robot_options(*cmd, options->robot);
   CLI::Option* target = cmd->add_option("--target", options->target, "target X Y Z in the world frame (m)")->expected(3);
-  cmd->add_option("--task", options->task_file, "task file (JSON: waypoints or a curve, switch_radius, speed)")->excludes(target);
+  cmd->add_option("--task", options->task_file, "task file (JSON: waypoints or a curve, switch_radius, speed, obstacles)")->excludes(target);
   cmd->add_option("--alpha", options->alpha_file, "gains file {\"gains\": {joint: {alpha_target, alpha_com}}}");
   cmd->add_option("--fail", options->failed, "failed agents (joint names, comma separated)")->delimiter(',');
   cmd->add_option("--posture", options->posture, "start posture (default: the profile's)");
@@ -201,6 +216,10 @@ void add_reach_command(CLI::App& app) {
       ->check(number_from(kMinDuration, kMaxDuration));
   cmd->add_option("--speed-mode", options->speed.mode, "speed control: central (eq. 6, one K_s) or distributed (every agent its own)")
       ->check(CLI::IsMember({"central", "distributed"}));
+  cmd->add_option("--self-collision", options->self_collision, "keep the robot's bodies clear of each other (default on where the robot has collision shapes)")
+      ->check(CLI::IsMember({"on", "off"}));
+  cmd->add_option("--avoidance", options->avoidance, "off: clearances are measured (collided ends the episode) but not avoided")
+      ->check(CLI::IsMember({"on", "off"}));
   cmd->add_option("--out", options->out_file, "write the recorded episode (JSON)");
   cmd->add_flag("--json", options->json, "print the summary as JSON");
   cmd->callback([options] { run(*options); });

@@ -2,6 +2,7 @@
 #include "cli_common.hpp"
 
 #include <jointly/runs/commands.hpp>
+#include <jointly/robots/shape_json.hpp>
 #include <jointly/runs/output.hpp>
 
 #include <cmath>
@@ -33,6 +34,16 @@ Json describe(const Robot& robot, const std::string& posture_name, const Data& d
     if (std::isfinite(j.upper)) joint["upper"] = j.upper;
     joints.push_back(joint);
   }
+  // Every collision shape in the world frame, with its link, and the self-collision pairs by link.
+  Json collision = Json::array();
+  for (const BodyShape& s : robot.collision.shapes) {
+    Json shape = shape_json(transformed(world_frame(model, data, s.body), s.shape));
+    shape["link"] = s.link;
+    collision.push_back(shape);
+  }
+  Json pairs = Json::array();
+  for (const auto& [j, k] : robot.collision.self_pairs)
+    pairs.push_back({robot.collision.shapes[j].link, robot.collision.shapes[k].link});
   Json frames = Json::object();
   for (const LinkFrame& link : model.links) frames[link.name] = json_of(link_world_frame(model, data, link).translation);
   return {{"robot", model.name},
@@ -43,7 +54,9 @@ Json describe(const Robot& robot, const std::string& posture_name, const Data& d
           {"total_mass", model.total_mass()},
           {"com", json_of(center_of_mass(model, data))},
           {"joints", joints},
-          {"frames", frames}};
+          {"frames", frames},
+          {"collision", collision},
+          {"self_collision_pairs", pairs}};
 }
 
 void print_table(const Json& d) {
@@ -62,6 +75,8 @@ void print_table(const Json& d) {
               << num("q", "") << std::setw(10) << num("lower", "-inf") << std::setw(10) << num("upper", "inf")
               << std::setw(10) << num("max_speed", "") << "\n";
   }
+  std::cout << "\n" << d["collision"].size() << " collision shapes, " << d["self_collision_pairs"].size()
+            << " self-collision pairs\n";
   std::cout << "\n" << std::left << std::setw(20) << "link frame" << "world position (m)\n";
   for (const auto& [name, p] : d["frames"].items())
     std::cout << std::setw(20) << name << std::right << std::setw(10) << p[0].get<double>() << std::setw(10)

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <jointly/core/agents.hpp>
+#include <jointly/core/clearance.hpp>
 #include <jointly/core/hold.hpp>
 #include <jointly/core/model.hpp>
 #include <jointly/core/speed.hpp>
@@ -27,6 +28,8 @@ struct Controller {
   Gains gains;
   std::vector<char> locked;     // failed agents: they never move, and still relay messages
   double period = 0.005;        // s
+  CollisionModel collision;     // the bodies' shapes and self-collision pairs (none: no clearance objective)
+  ClearanceOptions clearance;
 };
 
 // Checks that the sizes agree with the model; no agent is locked yet.
@@ -39,13 +42,15 @@ struct CycleState {
   AgentData agents;
   HoldsData holds;
   SpeedData speed;  // the speed coefficients K_s,i and what their laws read
+  ClearanceData clearance;  // the third objective (clearance.hpp); its obstacles are the task's
 };
 
 // State at configuration q, with the frames of a forward sweep.
 CycleState make_cycle_state(const Model& model, const Eigen::VectorXd& q);
 
 // Gradients of every agent for the current frames (agents_sense with the controller's data, the
-// hand's velocity since the last sense()), and how far each held foot is from where it is held.
+// hand's velocity since the last sense(); the clearance objective's, sense_clearance), and how far
+// each held foot is from where it is held.
 void sense(const Model& model, const Controller& controller, const Vec3& target, CycleState& state);
 
 // Hand speed control (speed.hpp), between sense() and step() when state.speed.active: the
@@ -55,8 +60,9 @@ void sense(const Model& model, const Controller& controller, const Vec3& target,
 void adapt_speed(const Controller& controller, CycleState& state);
 
 // Eq. 4 for every agent that is neither locked nor in a held leg, multiplied by the agent's speed
-// coefficient K_s,i (1 without speed control), bounded by its speed and position limits, with one
-// difference: the target's share is min(1, D1 / D2) instead of gamma =
+// coefficient K_s,i (1 without speed control), with the clearance objective taking the part lambda
+// of the target's share (clearance.hpp; not multiplied by K_s,i: keeping clear is not slowed down),
+// bounded by its speed and position limits, with one difference: the target's share is min(1, D1 / D2) instead of gamma =
 // D1 / (D1 + D2) (both from the shared D1, D2), so that the COM objective acts only where the COM
 // is nearer the support edge than its centre; gamma's pull to the centre stalled low targets that
 // need the COM forward (tests/target_share_test.cpp). Each agent scales the target's part of its

@@ -7,12 +7,13 @@
 
 #include <Eigen/Core>
 #include <functional>
+#include <limits>
 #include <string_view>
 #include <vector>
 
 namespace jointly {
 
-enum class Outcome { reached, fell, stalled, cycle_limit };
+enum class Outcome { reached, fell, stalled, cycle_limit, collided };
 
 std::string_view outcome_name(Outcome outcome);
 
@@ -39,6 +40,10 @@ struct CycleRecord {
   // taken with (K_s,i; in central mode all equal K_s). Empty without speed control.
   double desired_speed = 0;
   Eigen::VectorXd speed_gain;
+  // The smallest clearance (m) to an obstacle and between the robot's own bodies; infinity where
+  // there is nothing to measure.
+  double clearance_obstacles = 0;
+  double clearance_self = 0;
 };
 
 struct Episode {
@@ -54,6 +59,10 @@ struct Episode {
   double min_support_margin = 0;  // m, smallest D1 seen (0 without a support polygon)
   int vetoed_cycles = 0;          // cycles in which a held leg could not follow the whole step
   int speed_saturated_cycles = 0; // under speed control: cycles in which the desired speed was out of reach
+  // m, the smallest clearance seen to an obstacle and between the robot's own bodies (infinity:
+  // nothing measured). Below 0 the episode ends as collided, a failure like fell.
+  double min_clearance_obstacles = std::numeric_limits<double>::infinity();
+  double min_clearance_self = std::numeric_limits<double>::infinity();
   std::vector<CycleRecord> trace;
 };
 
@@ -62,7 +71,8 @@ struct Episode {
 using CycleObserver = std::function<void(const CycleState&)>;
 
 // The agents are attracted by the task's first waypoint not yet passed, the one CycleState's
-// shared target holds, at the task's speed profile (a minimum-jerk profile spreads the path from
+// shared target holds, keep clear of the task's obstacles (and of their own bodies where the
+// controller has self-collision pairs), at the task's speed profile (a minimum-jerk profile spreads the path from
 // the start hand through the waypoints over its duration); the observer sees the state once the
 // cycle's switch is made.
 Episode run_episode(const Model& model, const Controller& controller, const Eigen::VectorXd& q0,

@@ -4,6 +4,7 @@
 // `switch_radius` of it, except the last, which uses the episode's tolerance.
 #pragma once
 
+#include <jointly/core/collision.hpp>
 #include <jointly/core/frame.hpp>
 #include <jointly/core/speed.hpp>
 
@@ -16,6 +17,7 @@ struct Task {
   std::vector<Vec3> waypoints;  // never empty; the last is the target
   double switch_radius = 0.02;  // m
   SpeedProfile speed;           // shape none: the agents' own speed
+  std::vector<Shape> obstacles; // world frame: what the robot's bodies must keep clear of
 
   const Vec3& target() const { return waypoints.back(); }
 };

@@ -2,11 +2,12 @@
 //
 // JSON: {"name": text, "start_posture": name (default: the robot's), "targets": [[x, y, z], ...],
 //        "tasks": [task, ...], "failure_sets": [["JOINT", ...], ...], "max_cycles": N, "tolerance": m,
-//        "speed": speed profile}
+//        "speed": speed profile, "obstacles": [shape, ...]}
 // A task is what fitness/task_file.hpp reads (waypoints or a curve, a switching radius, a speed
 // profile); a target is the one-waypoint task. Every target and task is run once with every
 // agent working, and once more per failure set. The scenario's "speed" (read as a task's, see
 // task_file.hpp and core/speed.hpp) is that of every target, and of every task that gives none.
+// The scenario's "obstacles" (shape_json.hpp, world frame) are in every episode, besides a task's own.
 // Ranges: 1 to 10000 targets and tasks together, each coordinate within +-1000 m (kMaxLength),
 // at most 1000000 waypoints in all tasks; at most 1000 failure sets; max_cycles 1 to 1000000;
 // tolerance 1e-9 to 1000 m.
@@ -38,6 +39,7 @@ struct Scenario {
   std::vector<std::vector<std::string>> failure_sets;
   EpisodeOptions episode;
   SpeedProfile speed;  // of the targets and of the tasks without their own; shape none: no speed control
+  std::vector<Shape> obstacles;  // in every episode
 };
 
 Scenario read_scenario(const Json& json, const std::string& where);

@@ -5,7 +5,8 @@
 //    "curve": {"circle": {"centre": [x, y, z], "normal": [x, y, z], "radius": m}, "spacing": m},
 //    "switch_radius": m,                                                        default 0.02
 //    "speed": {"shape": "constant", "speed": m/s, "mode": "central" | "distributed"}
-//             {"shape": "minimum_jerk", "duration": s, "mode": ...}   or {"shape": "none"}}
+//             {"shape": "minimum_jerk", "duration": s, "mode": ...}   or {"shape": "none"},
+//    "obstacles": [shape, ...]}     spheres, capsules, boxes, half-spaces in the world (shape_json.hpp)
 //
 // Exactly one of waypoints and curve; curves are sampled as core/task.hpp says. Ranges: 1 to
 // kMaxTaskWaypoints waypoints or polyline points, and as many samples at most; coordinates within
@@ -15,6 +16,7 @@
 
 #include <jointly/core/task.hpp>
 #include <jointly/robots/json_input.hpp>
+#include <jointly/robots/shape_json.hpp>
 
 #include <cstddef>
 #include <string>

@@ -15,6 +15,12 @@
 //   "postures": {name: {joint: value, ...}}; joints not named are at 0 (clamped into their limits)
 //   "default_gains": {"alpha_target": a, "alpha_com": b, "joints": {joint: {"alpha_target": a,
 //            "alpha_com": b}}}
+//   "collision": {"shapes": [{"link": name, "kind": ..., ...}, ...], "exclude": [[link, link], ...]}
+//            the bodies' collision shapes, each in its link's frame (shape_json.hpp), replacing the
+//            URDF's <collision> shapes of the links they name; "exclude": body pairs that are never
+//            checked against each other (besides adjacent bodies and bodies that touch in the
+//            start posture, which never are). Without shapes, the URDF's primitive shapes are used
+//            (a mesh is skipped with a warning naming its link).
 // Without a profile, or without soles, the URDF root link is the world frame, the hand (unless
 // named) is the end of the longest chain, and there is no balance objective: a fixed-base arm.
 //
@@ -49,10 +55,13 @@ struct Robot {
   std::map<std::string, Eigen::VectorXd> postures;
   std::string start_posture = "zero";
   Gains default_gains;
+  CollisionModel collision;           // shapes and self-collision pairs (clearance.hpp)
+  std::vector<std::string> warnings;  // one line each, for the user (a skipped mesh shape)
 };
 
 constexpr std::size_t kMaxSoles = 16;
 constexpr double kMaxGain = 1000;
+constexpr std::size_t kMaxBodyShapes = 1000;
 
 // Profiles (profile.cpp). "hrp2" is the built-in HRP-2; anything else is a URDF file; empty: the
 // profile's "urdf" (relative to the profile), else the built-in HRP-2. The profile, when given, is

@@ -1,6 +1,7 @@
 // URDF robots, through urdfdom.
 #pragma once
 
+#include <jointly/core/clearance.hpp>
 #include <jointly/core/model.hpp>
 
 #include <cstddef>
@@ -35,5 +36,12 @@ Model model_from_urdf(const urdf::ModelInterface& urdf, const std::string& sourc
                       const std::string& root_link = "");
 
 Frame frame_of(const urdf::Pose& pose);
+
+// The primitive <collision> shapes of every link, on the bodies of `model` (built from the same
+// URDF), in the body frames: a cylinder becomes a capsule of the same radius whose segment is the
+// cylinder's axis (its length), a sphere and a box stay what they are. Links that have mesh
+// shapes (skipped) are added to `mesh_links`. A negative or non-finite size is an InputError.
+std::vector<BodyShape> urdf_collision_shapes(const urdf::ModelInterface& urdf, const Model& model,
+                                             const std::string& source, std::vector<std::string>& mesh_links);
 
 }  // namespace jointly
