@@ -5,9 +5,26 @@
 namespace jointly {
 namespace {
 
-bool adjacent(const Model& model, int a, int b) {
-  auto parent = [&model](int body) { return body < 0 ? -2 : model.joints[body].parent; };
-  return parent(a) == b || parent(b) == a;
+// The bodies from the root body (-1) to `body`, both included.
+std::vector<int> chain_to(const Model& model, int body) {
+  std::vector<int> chain = body < 0 ? std::vector<int>{} : model.path_from_root(body);
+  chain.insert(chain.begin(), -1);
+  return chain;
+}
+
+// Adjacent: every body between a and b on the tree's path from one to the other carries no shape
+// (a joint of several axes, such as a hip or an ankle, is a chain of bodies without shapes).
+bool adjacent(const Model& model, int a, int b, const std::vector<BodyShape>& shapes) {
+  const std::vector<int> to_a = chain_to(model, a), to_b = chain_to(model, b);
+  std::size_t common = 0;
+  while (common < to_a.size() && common < to_b.size() && to_a[common] == to_b[common]) ++common;
+  std::vector<int> between;  // below the meeting body on either side, the ends left out
+  for (std::size_t k = common; k + 1 < to_a.size(); ++k) between.push_back(to_a[k]);
+  for (std::size_t k = common; k + 1 < to_b.size(); ++k) between.push_back(to_b[k]);
+  if (const int meeting = to_a[common - 1]; meeting != a && meeting != b) between.push_back(meeting);
+  return std::none_of(between.begin(), between.end(), [&shapes](int body) {
+    return std::any_of(shapes.begin(), shapes.end(), [body](const BodyShape& s) { return s.body == body; });
+  });
 }
 
 bool excluded_pair(int a, int b, const std::vector<std::array<int, 2>>& excluded) {
@@ -34,7 +51,7 @@ std::vector<std::array<int, 2>> self_collision_pairs(const Model& model, const D
   for (int j = 0; j < static_cast<int>(shapes.size()); ++j)
     for (int k = j + 1; k < static_cast<int>(shapes.size()); ++k) {
       const int a = shapes[j].body, b = shapes[k].body;
-      if (a == b || adjacent(model, a, b) || excluded_pair(a, b, excluded)) continue;
+      if (a == b || adjacent(model, a, b, shapes) || excluded_pair(a, b, excluded)) continue;
       const Shape sa = transformed(world_frame(model, reference, a), shapes[j].shape);
       const Shape sb = transformed(world_frame(model, reference, b), shapes[k].shape);
       if (proximity(sa, sb).distance <= 0) continue;  // they touch in the reference posture: by design

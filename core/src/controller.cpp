@@ -133,8 +133,8 @@ void step(const Model& model, const Controller& controller, CycleState& state) {
     const double com_part = -(1 - gamma) * speed_gain[i] * controller.gains.alpha_com[i] * a.grad_com[i];
     const double clearance_part = -clearance_weight * state.clearance.gradient[i];
     a.step[i] = agent_step(model.joints[i], state.kinematics.q[i],
-                           damped_target_part(target_part, a.last_target_part[i], a.step_scale[i]),
-                           com_part + clearance_part, controller.period);
+                           damped_target_part(target_part + clearance_part, a.last_target_part[i], a.step_scale[i]),
+                           com_part, controller.period);
   }
   if (state.speed.active) state.speed.asked = a.step;
   step_holding_feet(model, controller.holds, controller.locked, controller.period, state.kinematics, state.holds, a.step);

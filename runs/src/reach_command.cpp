@@ -40,8 +40,10 @@ struct ReachCommand {
   std::string avoidance = "on";
 };
 
-// A clearance for JSON: null where nothing was measured (JSON has no infinity).
-Json clearance_json(double clearance) { return std::isfinite(clearance) ? Json(clearance) : Json(nullptr); }
+// Sets `key` to a clearance where one was measured (infinity otherwise: JSON has none).
+void put_clearance(Json& j, const char* key, double clearance) {
+  if (std::isfinite(clearance)) j[key] = clearance;
+}
 
 // The profile the speed options ask for; a combination that says nothing sensible is an InputError.
 SpeedProfile speed_profile_of(const SpeedOptions& o) {
@@ -81,9 +83,9 @@ Json summary_json(const Robot& robot, const Task& task, const Episode& e, const 
             {"max_path_deviation", m.max_path_deviation},
             {"mean_path_deviation", m.mean_path_deviation},
             {"chatter", m.chatter},
-            {"chatter_worst_joint", m.chatter_worst_joint},
-            {"min_clearance_obstacles", clearance_json(e.min_clearance_obstacles)},
-            {"min_clearance_self", clearance_json(e.min_clearance_self)}};
+            {"chatter_worst_joint", m.chatter_worst_joint}};
+  put_clearance(j, "min_clearance_obstacles", e.min_clearance_obstacles);
+  put_clearance(j, "min_clearance_self", e.min_clearance_self);
   if (task.speed.shape != SpeedProfile::Shape::none) {
     j["speed"] = speed_profile_json(task.speed);
     j["speed_rms_error"] = m.speed_error;
@@ -131,9 +133,9 @@ Json trace_json(const Robot& robot, const Episode& e, SpeedProfile::Mode speed_m
                   {"support_margin", r.support_margin},
                   {"waypoint", r.waypoint},
                   {"hand_speed", r.hand_speed},
-                  {"clearance_obstacles", clearance_json(r.clearance_obstacles)},
-                  {"clearance_self", clearance_json(r.clearance_self)},
                   {"bodies", bodies}};
+    put_clearance(cycle, "clearance_obstacles", r.clearance_obstacles);
+    put_clearance(cycle, "clearance_self", r.clearance_self);
     if (r.speed_gain.size() > 0) {
       cycle["desired_speed"] = r.desired_speed;
       // Central mode: the one K_s; distributed: every agent's K_s,i, in the joints' order.
@@ -184,8 +186,8 @@ void run(ReachCommand c) {
             << "the held leg vetoed part of the step in " << e.vetoed_cycles << " cycles\n"
             << "chatter " << m.chatter << " reversals/s per joint, worst joint " << m.chatter_worst_joint << "/s\n";
   if (std::isfinite(e.min_clearance_obstacles) || std::isfinite(e.min_clearance_self))
-    std::cout << "min clearance to obstacles " << summary["min_clearance_obstacles"].dump() << " m, between the robot's bodies "
-              << summary["min_clearance_self"].dump() << " m\n";
+    std::cout << "min clearance to obstacles " << e.min_clearance_obstacles << " m, between the robot's bodies "
+              << e.min_clearance_self << " m\n";
   if (task.waypoints.size() > 1)
     std::cout << "waypoints passed " << e.waypoints_passed << " of " << task.waypoints.size() << ", path deviation mean "
               << m.mean_path_deviation << " m, max " << m.max_path_deviation << " m\n";

@@ -19,6 +19,7 @@
 // target's share), and the clearance takes the part lambda of the target's share beta:
 //     dq_i = -beta (1 - lambda) alpha_target,i dE_target/dq_i - (1 - beta) alpha_com,i dE_com/dq_i
 //            - beta lambda alpha_clearance dE/dq_i,
+// (the agent's own damping, controller.hpp, scales the target and clearance parts together),
 // lambda = smoothstep((d_influence - d_min) / (d_influence - d_safe)) in [0, 1], from the smallest
 // clearance d_min (shared by the root like gamma): 0 while every body is further than d_influence
 // from everything (the old controller, bit for bit), 1 once d_min is below d_safe, which is
@@ -51,9 +52,10 @@ struct CollisionModel {
   bool empty() const { return shapes.empty(); }
 };
 
-// The shape pairs that may collide: on different bodies that are not adjacent (one's joint hangs
-// from the other), whose shapes are apart in the reference posture (`reference`: frames current),
-// and whose bodies are not one of `excluded`.
+// The shape pairs that may collide: on different bodies that are not adjacent (no body with a
+// shape between them on the tree: a hip or an ankle of several axes is a chain of bodies without
+// shapes, and what it joins touches there), whose shapes are apart in the reference posture
+// (`reference`: frames current), and whose bodies are not one of `excluded`.
 std::vector<std::array<int, 2>> self_collision_pairs(const Model& model, const Data& reference,
                                                      const std::vector<BodyShape>& shapes,
                                                      const std::vector<std::array<int, 2>>& excluded);

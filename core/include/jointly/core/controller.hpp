@@ -61,8 +61,9 @@ void adapt_speed(const Controller& controller, CycleState& state);
 
 // Eq. 4 for every agent that is neither locked nor in a held leg, multiplied by the agent's speed
 // coefficient K_s,i (1 without speed control), with the clearance objective taking the part lambda
-// of the target's share (clearance.hpp; not multiplied by K_s,i: keeping clear is not slowed down),
-// bounded by its speed and position limits, with one difference: the target's share is min(1, D1 / D2) instead of gamma =
+// of the target's share (clearance.hpp; not multiplied by K_s,i: keeping clear is not slowed down,
+// and damped with the target's part below: near a body the two pull against each other and would
+// otherwise reverse every few cycles), bounded by its speed and position limits, with one difference: the target's share is min(1, D1 / D2) instead of gamma =
 // D1 / (D1 + D2) (both from the shared D1, D2), so that the COM objective acts only where the COM
 // is nearer the support edge than its centre; gamma's pull to the centre stalled low targets that
 // need the COM forward (tests/target_share_test.cpp). Each agent scales the target's part of its
