@@ -38,6 +38,7 @@ class Hrp2Clearance : public ::testing::Test {
 TEST_F(Hrp2Clearance, EveryAgentsGradientMatchesFiniteDifferencesOfTheTrueClearance) {
   const Model& model = robot.model;
   ClearanceOptions options;
+  options.self_collision = true;
   options.influence = 0.25;  // wide, so that most postures have many pairs within it
   constexpr double h = 1e-6;
   std::srand(3);
@@ -77,6 +78,7 @@ TEST_F(Hrp2Clearance, SelfCollisionGradientsOfCommonAncestorsCancel) {
   // pair's clearance changes with them. Each pair's f and -f must cancel in their messages.
   const Model& model = robot.model;
   ClearanceOptions options;
+  options.self_collision = true;
   options.influence = 0.25;
   CollisionModel off_the_root = robot.collision;
   std::erase_if(off_the_root.shapes, [](const BodyShape& s) { return s.body < 0; });

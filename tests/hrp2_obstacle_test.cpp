@@ -61,6 +61,7 @@ class Hrp2Obstacles : public ::testing::Test {
   Run run(const Task& task, bool avoid) const {
     Controller c = stance_controller(stance.robot, stance.q0, stance.robot.default_gains);
     c.clearance.avoid = avoid;
+    c.clearance.self_collision = true;
     Run r;
     EpisodeOptions options;
     r.episode = run_episode(stance.robot.model, c, stance.q0, task, options, [&r](const CycleState& s) {

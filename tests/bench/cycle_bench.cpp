@@ -8,6 +8,15 @@
 //                           the same cycle under hand speed control at 0.1 m/s, as run_episode
 //                           runs it: sense, adapt_speed (eq. 6, or every agent's own law), step
 //                           (which also records every agent's contribution to the hand's motion).
+//   BM_AgentCycle/hrp2 and the other HRP-2 cycles run without self-collision avoidance, as
+//                           before it existed; /hrp2_self_collision the same cycle with every
+//                           self-collision pair of HRP-2, /hrp2_obstacles_8 with 8 obstacles
+//                           (spheres, capsules, boxes, a half-space) and no self-collision.
+//   BM_ClearanceDistances/hrp2, BM_FclDistance/hrp2
+//                           the distance work of one cycle with both (every self pair, every
+//                           shape against the 8 obstacles but the half-space, which FCL cannot
+//                           measure), with proximity() and with FCL's distance() (GJK solver
+//                           GST_INDEP, nearest points asked) on the half-sitting shapes.
 //   BM_AgentSense/hrp2      sense() alone, on fixed frames: the backward sweep and the gradients.
 //   BM_AgentForward/hrp2    forward_kinematics() alone: the agents' forward sweep.
 //   BM_KdlTreeFkCom/hrp2    KDL on the KDL tree of the same URDF (tests/support KdlFlatTree):
@@ -34,6 +43,12 @@
 #include <jointly/robots/urdf.hpp>
 
 #include <benchmark/benchmark.h>
+#include <fcl/geometry/shape/box.h>
+#include <fcl/geometry/shape/capsule.h>
+#include <fcl/geometry/shape/sphere.h>
+#include <fcl/narrowphase/distance.h>
+
+#include <memory>
 
 #include <string>
 
@@ -91,21 +106,130 @@ const Robot& hrp2() {
 
 const Vec3 kHrp2Target(0.25, -0.15, 0.05);
 
+// The HRP-2 controller of the benchmarks: without self-collision (the library's default) unless asked.
+Controller hrp2_controller(bool self_collision = false) {
+  const Robot& robot = hrp2();
+  Controller c = stance_controller(robot, posture(robot, robot.start_posture), robot.default_gains);
+  c.clearance.self_collision = self_collision;
+  return c;
+}
+
 void BM_AgentCycleHrp2(benchmark::State& state, Vec3 target) {
   const Robot& robot = hrp2();
   const Eigen::VectorXd& q0 = posture(robot, robot.start_posture);
-  const Controller controller = stance_controller(robot, q0, robot.default_gains);
-  run_cycles(state, robot.model, controller, q0, target);
+  run_cycles(state, robot.model, hrp2_controller(), q0, target);
 }
 // The paper's floor target: the legs bend, and the left leg often vetoes part of a step.
 BENCHMARK_CAPTURE(BM_AgentCycleHrp2, floor, kHrp2Target)->Name("BM_AgentCycle/hrp2");
 // A target at chest height: the same agents, the left leg's closure has less to veto.
 BENCHMARK_CAPTURE(BM_AgentCycleHrp2, chest, Vec3(0.3, -0.3, 0.8))->Name("BM_AgentCycle/hrp2_chest_target");
 
+void BM_AgentCycleHrp2SelfCollision(benchmark::State& state) {
+  const Robot& robot = hrp2();
+  run_cycles(state, robot.model, hrp2_controller(true), posture(robot, robot.start_posture), kHrp2Target);
+}
+BENCHMARK(BM_AgentCycleHrp2SelfCollision)->Name("BM_AgentCycle/hrp2_self_collision");
+
+// Eight obstacles around the right arm's way down to the floor target, none touching at the start.
+std::vector<Shape> eight_obstacles() {
+  return {sphere({0.35, -0.45, 0.5}, 0.05),   sphere({0.45, -0.1, 0.9}, 0.08),
+          sphere({0.2, 0.3, 0.4}, 0.06),      capsule({0.5, -0.6, 0.3}, {0.5, 0.2, 0.3}, 0.03),
+          capsule({0.4, -0.5, 1.2}, {0.4, -0.5, 0.6}, 0.02), box({0.55, -0.2, 0.6}, Mat3::Identity(), {0.05, 0.2, 0.02}),
+          box({0.4, 0.25, 0.1}, Mat3::Identity(), {0.05, 0.05, 0.1}), half_space({0.7, 0, 0}, {-1, 0, 0})};
+}
+
+void BM_AgentCycleHrp2Obstacles(benchmark::State& state) {
+  const Robot& robot = hrp2();
+  const Eigen::VectorXd& q0 = posture(robot, robot.start_posture);
+  const Controller controller = hrp2_controller();
+  CycleState cycle = make_cycle_state(robot.model, q0);
+  cycle.clearance.obstacles = eight_obstacles();
+  int since_reset = 0;
+  for (auto _ : state) {
+    if (++since_reset == kResetEvery) {
+      reset(robot.model, cycle, q0);
+      since_reset = 0;
+    }
+    control_cycle(robot.model, controller, kHrp2Target, cycle);
+    benchmark::DoNotOptimize(cycle.kinematics.q.data());
+    benchmark::ClobberMemory();
+  }
+  joint_counters(state, robot.model.size());
+}
+BENCHMARK(BM_AgentCycleHrp2Obstacles)->Name("BM_AgentCycle/hrp2_obstacles_8");
+
+// The pairs of one cycle's distance work: every self pair, every shape against every obstacle but
+// the half-space; world shapes at half-sitting.
+std::vector<std::array<Shape, 2>> hrp2_distance_pairs() {
+  const Robot& robot = hrp2();
+  Data data = make_data(robot.model);
+  set_configuration(robot.model, data, posture(robot, robot.start_posture));
+  forward_kinematics(robot.model, data);
+  std::vector<Shape> world;
+  for (const BodyShape& s : robot.collision.shapes) world.push_back(transformed(world_frame(robot.model, data, s.body), s.shape));
+  std::vector<std::array<Shape, 2>> pairs;
+  for (const auto& [j, k] : robot.collision.self_pairs) pairs.push_back({world[j], world[k]});
+  for (const Shape& s : world)
+    for (const Shape& o : eight_obstacles())
+      if (o.kind != ShapeKind::half_space) pairs.push_back({s, o});
+  return pairs;
+}
+
+void BM_ClearanceDistances(benchmark::State& state) {
+  const std::vector<std::array<Shape, 2>> pairs = hrp2_distance_pairs();
+  for (auto _ : state) {
+    double smallest = 1e9;
+    for (const auto& [a, b] : pairs) smallest = std::min(smallest, proximity(a, b).distance);
+    benchmark::DoNotOptimize(smallest);
+  }
+  state.counters["pairs"] = static_cast<double>(pairs.size());
+}
+BENCHMARK(BM_ClearanceDistances)->Name("BM_ClearanceDistances/hrp2");
+
+struct FclObject {
+  std::shared_ptr<fcl::CollisionGeometryd> geometry;
+  fcl::Transform3d pose = fcl::Transform3d::Identity();
+};
+
+FclObject fcl_object(const Shape& s) {
+  FclObject f;
+  if (s.kind == ShapeKind::sphere) {
+    f.geometry = std::make_shared<fcl::Sphered>(s.radius);
+    f.pose.translation() = s.a;
+  } else if (s.kind == ShapeKind::capsule) {
+    f.geometry = std::make_shared<fcl::Capsuled>(s.radius, (s.b - s.a).norm());
+    f.pose.linear() = Eigen::Quaterniond::FromTwoVectors(Vec3::UnitZ(), s.b - s.a).toRotationMatrix();
+    f.pose.translation() = (s.a + s.b) / 2;
+  } else {
+    f.geometry = std::make_shared<fcl::Boxd>(2 * s.half_size);
+    f.pose.linear() = s.axes;
+    f.pose.translation() = s.a;
+  }
+  return f;
+}
+
+void BM_FclDistance(benchmark::State& state) {
+  std::vector<std::array<FclObject, 2>> pairs;
+  for (const auto& [a, b] : hrp2_distance_pairs()) pairs.push_back({fcl_object(a), fcl_object(b)});
+  fcl::DistanceRequestd request(true);
+  request.gjk_solver_type = fcl::GST_INDEP;
+  for (auto _ : state) {
+    double smallest = 1e9;
+    for (const auto& [a, b] : pairs) {
+      fcl::DistanceResultd result;
+      fcl::distance(a.geometry.get(), a.pose, b.geometry.get(), b.pose, request, result);
+      smallest = std::min(smallest, result.min_distance);
+    }
+    benchmark::DoNotOptimize(smallest);
+  }
+  state.counters["pairs"] = static_cast<double>(pairs.size());
+}
+BENCHMARK(BM_FclDistance)->Name("BM_FclDistance/hrp2");
+
 void BM_AgentCycleHrp2Speed(benchmark::State& state, SpeedProfile::Mode mode) {
   const Robot& robot = hrp2();
   const Eigen::VectorXd& q0 = posture(robot, robot.start_posture);
-  const Controller controller = stance_controller(robot, q0, robot.default_gains);
+  const Controller controller = hrp2_controller();
   SpeedProfile speed;
   speed.shape = SpeedProfile::Shape::constant;
   speed.mode = mode;
@@ -123,7 +247,7 @@ BENCHMARK_CAPTURE(BM_AgentCycleHrp2Speed, distributed, SpeedProfile::Mode::distr
 void BM_AdaptSpeedHrp2(benchmark::State& state, SpeedProfile::Mode mode) {
   const Robot& robot = hrp2();
   const Eigen::VectorXd& q0 = posture(robot, robot.start_posture);
-  const Controller controller = stance_controller(robot, q0, robot.default_gains);
+  const Controller controller = hrp2_controller();
   CycleState cycle = make_cycle_state(robot.model, q0);
   cycle.speed.active = true;
   cycle.speed.mode = mode;
@@ -149,7 +273,7 @@ BENCHMARK_CAPTURE(BM_AdaptSpeedHrp2, distributed, SpeedProfile::Mode::distribute
 void BM_AgentSenseHrp2(benchmark::State& state) {
   const Robot& robot = hrp2();
   const Eigen::VectorXd& q0 = posture(robot, robot.start_posture);
-  const Controller controller = stance_controller(robot, q0, robot.default_gains);
+  const Controller controller = hrp2_controller();
   CycleState cycle = make_cycle_state(robot.model, q0);
   for (auto _ : state) {
     sense(robot.model, controller, kHrp2Target, cycle);
