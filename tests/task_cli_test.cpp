@@ -92,6 +92,15 @@ TEST_F(TaskCli, BadTasksAreNamedWithTheirKeyAndValue) {
   expect_bad_task(R"({"waypoints": [[0.3, -0.3, 0.8]], "speed": {"shape": "fast"}})", "speed.shape");
   expect_bad_task(R"({"waypoints": [[0.3, -0.3, 0.8]], "speed": {"shape": "constant", "speed": 0.1, "mode": "both"}})",
                   "speed.mode");
+  // Obstacles: a negative radius or size, a normal not of unit length, an unknown kind or key.
+  const std::string at = R"({"waypoints": [[0.3, -0.3, 0.8]], "obstacles": [)";
+  expect_bad_task(at + R"({"kind": "sphere", "centre": [0.3, 0, 0.5], "radius": -0.1}]})", "obstacles[0].radius");
+  expect_bad_task(at + R"({"kind": "capsule", "a": [0, 0, 0], "b": [0, 0, 1], "radius": -1}]})", "obstacles[0].radius");
+  expect_bad_task(at + R"({"kind": "box", "centre": [0.3, 0, 0.5], "size": [0.1, -0.2, 0.1]}]})", "obstacles[0].size[1]");
+  expect_bad_task(at + R"({"kind": "half_space", "point": [0, 0, 0], "normal": [0, 0, 2]}]})", "obstacles[0].normal");
+  expect_bad_task(at + R"({"kind": "half_space", "point": [0, 0, 0], "normal": [0, 0, 0]}]})", "obstacles[0].normal");
+  expect_bad_task(at + R"({"kind": "cone", "centre": [0, 0, 0]}]})", "obstacles[0].kind");
+  expect_bad_task(at + R"({"kind": "sphere", "centre": [0, 0, 0], "radius": 0.1, "size": 1}]})", "obstacles[0].size");
   // One of waypoints and curve, exactly.
   const std::string both = R"({"waypoints": [[0, 0, 1]], "curve": {"polyline": [[0, 0, 1]], "spacing": 0.1}})";
   expect_rejected("reach --task " + file("task.json", both), {"task.json", "waypoints", "curve"});
