@@ -106,10 +106,24 @@ class CycleAllocations : public ::testing::TestWithParam<Case> {
   }
 };
 
+// Where the sanity check's allocations escape to, so that the optimiser may not elide them (a
+// Release build with LTO drops an unused new/delete pair).
+void* volatile escaped = nullptr;
+
 TEST(CountingAllocator, SeesOperatorNewAndEigen) {
   if (!JOINTLY_COUNTS_ALLOCATIONS) GTEST_SKIP() << "AddressSanitizer replaces malloc: allocations not counted";
-  EXPECT_GE(allocations_during([] { auto v = std::make_unique<std::vector<int>>(100); }), 2);
-  EXPECT_GE(allocations_during([] { Eigen::VectorXd v = Eigen::VectorXd::Ones(50); v *= 2; }), 1);
+  EXPECT_GE(allocations_during([] {
+              auto v = std::make_unique<std::vector<int>>(100);
+              escaped = v.get();
+              escaped = v->data();
+            }),
+            2);
+  EXPECT_GE(allocations_during([] {
+              Eigen::VectorXd v = Eigen::VectorXd::Ones(50);
+              v *= 2;
+              escaped = v.data();
+            }),
+            1);
 }
 
 TEST_P(CycleAllocations, NoneIn1000Cycles) {
@@ -137,7 +151,9 @@ TEST_P(CycleAllocations, NoneIn1000Cycles) {
             0);
   // Not vacuous: the robot moved, and the held leg's veto (and with it the fallbacks) ran.
   EXPECT_GT((state.kinematics.q - q0).lpNorm<Eigen::Infinity>(), 0.05);
-  if (c.name == "floor") EXPECT_GT(vetoed, 100);
+  if (c.name == "floor") {
+    EXPECT_GT(vetoed, 100);
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(
