@@ -1,14 +1,15 @@
 #include <jointly/evolve/gain_problem.hpp>
 
 #include <jointly/core/error.hpp>
+#include <jointly/fitness/sampler.hpp>
 
 #include <algorithm>
 #include <cmath>
 
 namespace jointly {
 
-GainProblem::GainProblem(Evaluator evaluator, double log10_min, double log10_max)
-    : evaluator_(std::move(evaluator)), joints_(evaluator_.robot().model.size()), lower_(log10_min), upper_(log10_max) {
+GainProblem::GainProblem(Evaluator evaluator, double log10_min, double log10_max, std::uint64_t seed)
+    : evaluator_(std::move(evaluator)), seed_(seed), joints_(evaluator_.robot().model.size()), lower_(log10_min), upper_(log10_max) {
   // No genes: the optimisers have nothing to search (NLopt refuses a problem of dimension 0).
   if (joints_ == 0) throw InputError(evaluator_.robot().model.name + ": the robot has no moving joints, so no gains to evolve");
 }
@@ -32,6 +33,20 @@ Genes GainProblem::genes(const Gains& gains) const {
   return genes;
 }
 
+bool GainProblem::resamples() const {
+  const SampleSpec& s = evaluator_.scenario().sample;
+  return s.targets > 0 && s.per_generation;
+}
+
+void GainProblem::draw(long generation) {
+  const SampleSpec& s = evaluator_.scenario().sample;
+  const long stream = s.per_generation ? generation : 0;
+  if (s.targets == 0 || stream == drawn_) return;
+  evaluator_.set_sampled_episodes(
+      sampled_episodes(evaluator_.robot(), evaluator_.start_posture(), evaluator_.scenario(), seed_, static_cast<std::uint64_t>(stream)));
+  drawn_ = stream;
+}
+
 Evaluation GainProblem::evaluate(const Genes& genes) const { return evaluator_.evaluate(gains(genes)); }
 
 void GainProblem::evaluate_all(std::vector<Individual>& individuals, int threads) const {
@@ -43,6 +58,24 @@ void GainProblem::evaluate_all(std::vector<Individual>& individuals, int threads
   parallel_for_each_index(individuals.size() * n, threads,
                           [&](std::size_t t) { results[t / n][t % n] = evaluator_.run(gains[t / n], episodes[t % n]); });
   for (std::size_t k = 0; k < individuals.size(); ++k) individuals[k].evaluation = evaluator_.aggregate(results[k]);
+}
+
+bool has_heldout(const Scenario& scenario) { return !scenario.heldout.empty() || scenario.sample.targets > 0; }
+
+Evaluator heldout_evaluator(const Robot& robot, const Scenario& scenario, FitnessKind kind, std::uint64_t seed) {
+  Scenario judge;
+  if (!scenario.heldout.empty()) {
+    judge = load_scenario(scenario.heldout);
+  } else {  // the training scenario's stance and episode options, with no fixed episodes
+    judge = scenario;
+    judge.targets.clear();
+    judge.tasks.clear();
+    judge.failure_sets.clear();
+  }
+  judge.sample = scenario.sample;
+  Evaluator evaluator(robot, judge, kind);
+  evaluator.set_sampled_episodes(sampled_episodes(robot, evaluator.start_posture(), judge, seed, kHeldoutStream));
+  return evaluator;
 }
 
 }  // namespace jointly

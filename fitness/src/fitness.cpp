@@ -46,10 +46,15 @@ double episode_score(const EpisodeResult& r, FitnessKind kind) {
 }
 
 Evaluator::Evaluator(const Robot& robot, Scenario scenario, FitnessKind kind)
-    : robot_(robot), scenario_(std::move(scenario)), kind_(kind), episodes_(scenario_episodes(robot, scenario_)),
+    : robot_(robot), scenario_(std::move(scenario)), kind_(kind), episodes_(scenario_episodes(robot, scenario_)), fixed_episodes_(episodes_.size()),
       q0_(posture(robot, scenario_.start_posture.empty() ? robot.start_posture : scenario_.start_posture,
                   key_path(scenario_.source, "start_posture"))),
       stance_(stance_controller(robot, q0_, robot.default_gains)) {}
+
+void Evaluator::set_sampled_episodes(const std::vector<EpisodeSpec>& sampled) {
+  episodes_.resize(fixed_episodes_);
+  episodes_.insert(episodes_.end(), sampled.begin(), sampled.end());
+}
 
 EpisodeResult Evaluator::run(const Gains& gains, const EpisodeSpec& episode) const {
   const Controller controller = with_gains(stance_, gains, episode.failed);

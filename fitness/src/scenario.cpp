@@ -3,6 +3,8 @@
 #include <jointly/core/error.hpp>
 #include <jointly/fitness/task_file.hpp>
 
+#include <filesystem>
+
 namespace jointly {
 namespace {
 
@@ -13,13 +15,14 @@ const Json& bounded_list(const Json& value, const std::string& where, std::strin
   return list;
 }
 
-void read_targets_and_tasks(const Json& json, const std::string& where, Scenario& s) {
+void read_targets_and_tasks(const Json& json, const std::string& where, Scenario& s, bool sampled) {
   const std::string targets_where = key_path(where, "targets"), tasks_where = key_path(where, "tasks");
+  if (sampled && !json.contains("tasks") && !json.contains("targets")) return;
   if (!json.contains("tasks")) required(json, "targets", where);
   const Json empty = Json::array();
   const Json& targets = json.contains("targets") ? bounded_list(json["targets"], targets_where, "[x, y, z]") : empty;
   const Json& tasks = json.contains("tasks") ? bounded_list(json["tasks"], tasks_where, "tasks") : empty;
-  if ((targets.empty() && tasks.empty()) || targets.size() + tasks.size() > kMaxTargets)
+  if ((targets.empty() && tasks.empty() && !sampled) || targets.size() + tasks.size() > kMaxTargets)
     throw InputError((tasks.empty() ? targets_where : where) + ": expected 1 to " + std::to_string(kMaxTargets) + " targets and tasks, got " +
                      std::to_string(targets.size() + tasks.size()));
   for (std::size_t k = 0; k < targets.size(); ++k)
@@ -34,15 +37,56 @@ void read_targets_and_tasks(const Json& json, const std::string& where, Scenario
   }
 }
 
+SampleSpec read_sample(const Json& json, const std::string& where) {
+  require_object(json, where, {"targets", "failures", "resample", "box"});
+  SampleSpec s;
+  s.targets = static_cast<int>(integer_within(required(json, "targets", where), key_path(where, "targets"), 1, kMaxTargets));
+  if (json.contains("failures")) {
+    const std::string at = key_path(where, "failures");
+    const Json& f = json["failures"];
+    require_object(f, at, {"count", "pool"});
+    if (f.contains("count")) {
+      const std::string count_where = key_path(at, "count");
+      const Json& count = array(f["count"], count_where, "[fewest, most]");
+      if (count.size() != 2) throw InputError(count_where + ": expected [fewest, most], got " + shown(count));
+      s.failures_min = static_cast<int>(integer_within(count[0], count_where + "[0]", 0, kMaxFailureSets));
+      s.failures_max = static_cast<int>(integer_within(count[1], count_where + "[1]", s.failures_min, kMaxFailureSets));
+    }
+    if (f.contains("pool")) {
+      const std::string pool_where = key_path(at, "pool");
+      const Json& pool = array(f["pool"], pool_where, "joint names");
+      for (std::size_t k = 0; k < pool.size(); ++k) s.pool.push_back(text(pool[k], pool_where + "[" + std::to_string(k) + "]"));
+    }
+  }
+  if (json.contains("resample")) {
+    const std::string at = key_path(where, "resample");
+    const std::string mode = text(json["resample"], at);
+    if (mode != "generation" && mode != "never") throw InputError(at + ": expected \"generation\" or \"never\", got '" + mode + "'");
+    s.per_generation = mode == "generation";
+  }
+  if (json.contains("box")) {
+    const std::string at = key_path(where, "box");
+    const Json& box = array(json["box"], at, "[[x, y, z], [x, y, z]]");
+    if (box.size() != 2) throw InputError(at + ": expected [[x, y, z], [x, y, z]], got " + shown(box));
+    s.low = vec3(box[0], at + "[0]");
+    s.high = vec3(box[1], at + "[1]");
+    if ((s.low.array() >= s.high.array()).any()) throw InputError(at + ": the low corner must be below the high one");
+  }
+  return s;
+}
+
 }  // namespace
 
 Scenario read_scenario(const Json& json, const std::string& where) {
-  require_object(json, where, {"name", "start_posture", "targets", "tasks", "failure_sets", "max_cycles", "tolerance", "speed"});
+  require_object(json, where, {"name", "start_posture", "targets", "tasks", "failure_sets", "max_cycles", "tolerance", "speed",
+                               "sample", "heldout"});
   Scenario s;
   s.source = where;
   if (json.contains("name")) s.name = text(json["name"], key_path(where, "name"));
   if (json.contains("start_posture")) s.start_posture = text(json["start_posture"], key_path(where, "start_posture"));
-  read_targets_and_tasks(json, where, s);
+  if (json.contains("sample")) s.sample = read_sample(json["sample"], key_path(where, "sample"));
+  if (json.contains("heldout")) s.heldout = text(json["heldout"], key_path(where, "heldout"));
+  read_targets_and_tasks(json, where, s, s.sample.targets > 0);
   if (json.contains("failure_sets")) {
     const std::string at = key_path(where, "failure_sets");
     const Json& sets = array(json["failure_sets"], at, "lists of joint names");
@@ -63,7 +107,12 @@ Scenario read_scenario(const Json& json, const std::string& where) {
   return s;
 }
 
-Scenario load_scenario(const std::string& path) { return read_scenario(read_json_file(path), path); }
+Scenario load_scenario(const std::string& path) {
+  Scenario s = read_scenario(read_json_file(path), path);
+  if (!s.heldout.empty() && std::filesystem::path(s.heldout).is_relative())
+    s.heldout = (std::filesystem::path(path).parent_path() / s.heldout).lexically_normal().string();
+  return s;
+}
 
 Json scenario_json(const Scenario& s) {
   Json j = {{"name", s.name}, {"failure_sets", s.failure_sets}, {"max_cycles", s.episode.max_cycles},
@@ -75,6 +124,12 @@ Json scenario_json(const Scenario& s) {
   }
   if (!s.start_posture.empty()) j["start_posture"] = s.start_posture;
   if (s.speed.shape != SpeedProfile::Shape::none) j["speed"] = speed_profile_json(s.speed);
+  if (s.sample.targets > 0)
+    j["sample"] = {{"targets", s.sample.targets},
+                   {"failures", {{"count", {s.sample.failures_min, s.sample.failures_max}}, {"pool", s.sample.pool}}},
+                   {"resample", s.sample.per_generation ? "generation" : "never"},
+                   {"box", points_json({s.sample.low, s.sample.high})}};
+  if (!s.heldout.empty()) j["heldout"] = s.heldout;
   return j;
 }
 

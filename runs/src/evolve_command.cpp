@@ -12,6 +12,7 @@
 
 #include <filesystem>
 #include <iostream>
+#include <map>
 #include <memory>
 #include <optional>
 #include <sstream>
@@ -47,23 +48,61 @@ std::string fitness_detail(const GenerationRecord& r, double evals_per_second) {
   return s.str();
 }
 
-std::string history_csv(const std::vector<GenerationRecord>& history) {
+// The champion's held-out fitness by generation, every heldout_every generations. A checkpoint
+// keeps it (its "run" part), so that a resumed run writes the history an uninterrupted one does.
+using HeldoutCurve = std::map<int, double>;
+
+Json curve_json(const HeldoutCurve& curve) {
+  Json j = Json::array();
+  for (const auto& [generation, fitness] : curve) j.push_back({generation, fitness});
+  return j;
+}
+
+HeldoutCurve curve_from_json(const Json& run, const std::string& where) {
+  HeldoutCurve curve;
+  if (run.is_null()) return curve;
+  require_object(run, where, {"heldout_curve"});
+  const std::string at = key_path(where, "heldout_curve");
+  const Json& points = array(required(run, "heldout_curve", where), at, "[generation, fitness] pairs");
+  for (std::size_t k = 0; k < points.size(); ++k) {
+    const std::string point = at + "[" + std::to_string(k) + "]";
+    const Json& p = array(points[k], point, "[generation, fitness]");
+    if (p.size() != 2) throw InputError(point + ": expected [generation, fitness], got " + shown(p));
+    curve[static_cast<int>(integer_within(p[0], point + "[0]", 0, kMaxGenerations))] = finite_number(p[1], point + "[1]");
+  }
+  return curve;
+}
+
+// One row per generation; with a held-out judge, its fitness where the curve has one.
+std::string history_csv(const std::vector<GenerationRecord>& history, const HeldoutCurve* curve) {
   std::ostringstream s;
   s.precision(17);
   s << "generation,evaluations,best_fitness,mean_fitness,reached,episodes,time_s,distance_m,energy_J,smoothness,chatter,"
-       "chatter_worst_joint\n";
+       "chatter_worst_joint" << (curve ? ",heldout_fitness" : "") << "\n";
   for (const GenerationRecord& r : history) {
     const MotionMetrics& m = r.champion.mean;
     s << r.generation << ',' << r.evaluations << ',' << r.best << ',' << r.mean << ',' << r.champion.reached << ','
       << r.champion.episodes << ',' << m.time << ',' << m.distance << ',' << m.energy << ',' << m.smoothness << ','
-      << m.chatter << ',' << m.chatter_worst_joint << '\n';
+      << m.chatter << ',' << m.chatter_worst_joint;
+    if (curve) {
+      s << ',';
+      if (const auto it = curve->find(r.generation); it != curve->end()) s << it->second;
+    }
+    s << '\n';
   }
   return s.str();
 }
 
-Json alpha_json(const Robot& robot, const RunConfig& c, const GainProblem& problem, const Individual& champion) {
+Json evaluation_json(const Evaluation& e) {
+  return {{"fitness", e.fitness}, {"worst", e.worst}, {"episodes", e.episodes}, {"reached", e.reached},
+          {"metrics", metrics_json(e.mean)}, {"largest_metrics", metrics_json(e.largest)},
+          {"fitness_by_kind", fitness_by_kind_json(e)}};
+}
+
+Json alpha_json(const Robot& robot, const RunConfig& c, const GainProblem& problem, const Individual& champion,
+                const std::optional<Evaluation>& heldout) {
   const Evaluation& e = champion.evaluation;
-  return {{"robot", robot.model.name},
+  Json j = {{"robot", robot.model.name},
           {"fitness", {{"name", fitness_name(c.fitness)}, {"value", e.fitness}, {"worst", e.worst},
                        {"episodes", e.episodes}, {"reached", e.reached}}},
           {"metrics", metrics_json(e.mean)},
@@ -72,17 +111,29 @@ Json alpha_json(const Robot& robot, const RunConfig& c, const GainProblem& probl
           {"seed", c.seed},
           {"config", result_config(c)},
           {"gains", gains_json(robot, problem.gains(champion.genes))}};
+  if (heldout) j["heldout"] = evaluation_json(*heldout);
+  return j;
 }
 
-// Continues from the checkpoint in `dir` when asked to and there is one, else starts afresh.
-void start_or_resume(Optimizer& optimizer, const RunConfig& c, const fs::path& checkpoint, bool resume) {
+// The champion on the held-out episodes, its episodes evaluated in parallel.
+Evaluation judged(const GainProblem& judge, const Individual& champion, int threads) {
+  std::vector<Individual> one{{champion.genes, {}}};
+  judge.evaluate_all(one, threads);
+  return one.front().evaluation;
+}
+
+// Continues from the checkpoint in `dir` when asked to and there is one, else starts afresh; the
+// held-out curve so far.
+HeldoutCurve start_or_resume(Optimizer& optimizer, const RunConfig& c, const fs::path& checkpoint, bool resume) {
   std::error_code ec;
   if (resume && fs::exists(fs::symlink_status(checkpoint, ec))) {
-    restore_checkpoint(optimizer, read_json_file(checkpoint.string()), checkpoint.string(), result_config(c));
-    return;
+    const std::string where = checkpoint.string();
+    const Json run = restore_checkpoint(optimizer, read_json_file(where), where, result_config(c));
+    return curve_from_json(run, key_path(where, "run"));
   }
   if (resume) std::cerr << "jointly: no checkpoint in " << checkpoint.parent_path().string() << ", starting afresh\n";
   optimizer.start(c.threads);
+  return {};
 }
 
 void run(EvolveCommand cmd) {
@@ -92,7 +143,9 @@ void run(EvolveCommand cmd) {
   if (!cmd.out.empty()) c.output = cmd.out;
   if (cmd.pause_after > 0 && c.optimizer != "ga") throw InputError("--pause-after: only the GA can be paused and resumed");
   const Robot robot = load_robot(c.robot, c.profile.empty() ? std::nullopt : std::optional(c.profile));
-  GainProblem gain_problem(Evaluator(robot, c.scenario, c.fitness), c.gene_min, c.gene_max);
+  GainProblem gain_problem(Evaluator(robot, c.scenario, c.fitness), c.gene_min, c.gene_max, c.seed);
+  std::optional<GainProblem> judge;
+  if (has_heldout(c.scenario)) judge.emplace(heldout_evaluator(robot, c.scenario, c.fitness, c.seed), c.gene_min, c.gene_max);
   const Genes start = gain_problem.genes(robot.default_gains);
   const std::unique_ptr<Optimizer> optimizer = make_optimizer(c, std::move(gain_problem), start);
   const fs::path dir(c.output);
@@ -102,9 +155,19 @@ void run(EvolveCommand cmd) {
   check_writable_directory(c.output);  // before the first evaluation, not at the first checkpoint
 
   const fs::path checkpoint = dir / "checkpoint.json";
-  auto save = [&] { write_json_atomically(checkpoint.string(), checkpoint_json(*optimizer, result_config(c))); };
+  HeldoutCurve curve;
+  auto save = [&] {
+    const Json run = judge ? Json{{"heldout_curve", curve_json(curve)}} : Json(nullptr);
+    write_json_atomically(checkpoint.string(), checkpoint_json(*optimizer, result_config(c), run));
+  };
+  auto judge_champion = [&] {
+    const int generation = optimizer->history().back().generation;
+    if (judge && c.heldout_every > 0 && generation % c.heldout_every == 0)
+      curve[generation] = judged(*judge, optimizer->champion(), c.threads).fitness;
+  };
   ProgressBar bar(optimizer->budget());
-  start_or_resume(*optimizer, c, checkpoint, cmd.resume);
+  curve = start_or_resume(*optimizer, c, checkpoint, cmd.resume);
+  if (!cmd.resume || curve.empty()) judge_champion();
   const long evaluations_before = optimizer->evaluations();
   if (!optimizer->history().empty()) bar.update(evaluations_before, fitness_detail(optimizer->history().back(), 0));
   optimizer->on_record([&](const GenerationRecord& r) {
@@ -118,6 +181,7 @@ void run(EvolveCommand cmd) {
       return;
     }
     optimizer->step(c.threads);
+    judge_champion();
     const int generation = optimizer->history().back().generation;
     if (optimizer->pausable() && c.checkpoint_every > 0 && generation % c.checkpoint_every == 0) save();
   }
@@ -126,8 +190,10 @@ void run(EvolveCommand cmd) {
   const Individual& champion = optimizer->champion();
   const GainProblem& problem = *optimizer->problem().extract<GainProblem>();
   const std::string alpha_path = (dir / "alpha.json").string();
-  write_files_atomically({{(dir / "history.csv").string(), history_csv(optimizer->history())},
-                          {alpha_path, json_output_text(alpha_json(robot, c, problem, champion), alpha_path)}});
+  std::optional<Evaluation> heldout;
+  if (judge) heldout = judged(*judge, champion, c.threads);
+  write_files_atomically({{(dir / "history.csv").string(), history_csv(optimizer->history(), judge ? &curve : nullptr)},
+                          {alpha_path, json_output_text(alpha_json(robot, c, problem, champion, heldout), alpha_path)}});
   std::cout << "champion " << fitness_name(c.fitness) << " fitness " << champion.evaluation.fitness << " ("
             << champion.evaluation.reached << "/" << champion.evaluation.episodes << " episodes reached); wrote "
             << alpha_path << " and history.csv\n";

@@ -15,6 +15,7 @@ int main(int argc, char** argv) {
   jointly::add_certify_command(app);
   jointly::add_tolerance_command(app);
   jointly::add_view_command(app);
+  jointly::add_sample_targets_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::Success& e) {

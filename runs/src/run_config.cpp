@@ -53,7 +53,7 @@ void read_optimizer(const Json& o, const std::string& where, RunConfig& c) {
 
 RunConfig parse_run_config(const Json& json, const std::string& where, const std::string& dir) {
   require_object(json, where, {"robot", "profile", "scenario", "fitness", "optimizer", "population", "generations",
-                               "gene_bounds", "seed", "threads", "output", "checkpoint_every"});
+                               "gene_bounds", "seed", "threads", "output", "checkpoint_every", "heldout_every"});
   RunConfig c;
   c.source = json;
   if (json.contains("robot")) c.robot = relative_to(dir, text(json["robot"], key_path(where, "robot")));
@@ -66,6 +66,7 @@ RunConfig parse_run_config(const Json& json, const std::string& where, const std
     c.source["scenario"] = read_json_file(path);  // the run's record holds what it ran on
   } else {
     c.scenario = read_scenario(scenario, scenario_where);
+    if (!c.scenario.heldout.empty()) c.scenario.heldout = relative_to(dir, c.scenario.heldout);
   }
   const std::string fitness_where = key_path(where, "fitness");
   c.fitness = fitness_kind(text(required(json, "fitness", where), fitness_where), fitness_where);
@@ -89,6 +90,7 @@ RunConfig parse_run_config(const Json& json, const std::string& where, const std
   read_integer(json, "threads", where, 1, kMaxThreads, c.threads);
   if (json.contains("output")) c.output = text(json["output"], key_path(where, "output"));
   read_integer(json, "checkpoint_every", where, 0, kMaxGenerations, c.checkpoint_every);
+  read_integer(json, "heldout_every", where, 0, kMaxGenerations, c.heldout_every);
   return c;
 }
 

@@ -3,15 +3,20 @@
 
 #include <jointly/evolve/problem.hpp>
 
+#include <cstdint>
+
 namespace jointly {
 
 // The gains of every agent as genes: log10(alpha_target) for each joint, then log10(alpha_com),
 // each within [log10_min, log10_max]. Log-scale genes, since useful gains span decades. It owns
 // its evaluator (the scenario's episodes; the robot, shared read-only, must outlive it).
 // A robot without moving joints has no genes: an InputError.
+//
+// When the scenario has a "sample" block, draw(g) puts generation g's sampled episodes (from
+// `seed` and g; with "resample": "never", from `seed` alone) after its fixed ones.
 class GainProblem {
  public:
-  GainProblem(Evaluator evaluator, double log10_min = -4.0, double log10_max = 0.0);
+  GainProblem(Evaluator evaluator, double log10_min = -4.0, double log10_max = 0.0, std::uint64_t seed = 1);
 
   std::size_t dimension() const { return 2 * static_cast<std::size_t>(joints_); }
   double lower() const { return lower_; }
@@ -26,10 +31,21 @@ class GainProblem {
   void evaluate_all(std::vector<Individual>& individuals, int threads) const;
   const Evaluator& evaluator() const { return evaluator_; }
 
+  bool resamples() const;
+  void draw(long generation);
+
  private:
   Evaluator evaluator_;
+  std::uint64_t seed_;
+  long drawn_ = -1;  // the stream of the sampled episodes in the evaluator
   int joints_;
   double lower_, upper_;
 };
+
+// What judges a run's champion on episodes it never trained on: the scenario's "heldout" file's
+// episodes, then as many sampled targets as the scenario samples, from kHeldoutStream (a stream
+// no generation draws). False when the scenario has neither.
+bool has_heldout(const Scenario& scenario);
+Evaluator heldout_evaluator(const Robot& robot, const Scenario& scenario, FitnessKind kind, std::uint64_t seed);
 
 }  // namespace jointly

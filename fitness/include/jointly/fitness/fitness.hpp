@@ -59,7 +59,10 @@ class Evaluator {
   const Scenario& scenario() const { return scenario_; }
   FitnessKind kind() const { return kind_; }
 
+  // The scenario's fixed episodes, then the sampled ones of the last set_sampled_episodes().
   const std::vector<EpisodeSpec>& episodes() const { return episodes_; }
+  void set_sampled_episodes(const std::vector<EpisodeSpec>& sampled);
+  const Eigen::VectorXd& start_posture() const { return q0_; }
   EpisodeResult run(const Gains& gains, const EpisodeSpec& episode) const;
   // The scenario's episodes one after another, then aggregate().
   Evaluation evaluate(const Gains& gains) const;
@@ -71,6 +74,7 @@ class Evaluator {
   Scenario scenario_;
   FitnessKind kind_;
   std::vector<EpisodeSpec> episodes_;
+  std::size_t fixed_episodes_;
   Eigen::VectorXd q0_;
   Controller stance_;  // standing at q0 with the default gains, built once
 };

@@ -11,6 +11,17 @@
 // at most 1000000 waypoints in all tasks; at most 1000 failure sets; max_cycles 1 to 1000000;
 // tolerance 1e-9 to 1000 m.
 // The same ranges hold for reach's --target, --max-cycles, --tolerance, --speed and --duration.
+//
+// Robust training (fitness/sampler.hpp): "sample": {"targets": N, "failures": {"count": [a, b],
+// "pool": [joint names]}, "resample": "generation" | "never", "box": [[x, y, z], [x, y, z]]} adds N
+// sampled targets to the fixed ones (which may then be none), each run with a failure set of a to
+// b joints from the pool (default: every joint outside the held legs); "generation" draws them
+// anew every generation from (run seed, generation), "never" once from the run seed; the box
+// (default the test grid's, x 0.15..0.45, y -0.45..0.05, z 0.05..1 m) bounds the hand points.
+// "heldout": a scenario file (relative to this one) whose episodes, with N targets of a sampler
+// stream no generation draws, judge the champion at the end of a run.
+// Ranges: N 1 to 10000; 0 <= a <= b <= 1000 (and b at most the pool's size); the box within
+// +-1000 m, low below high.
 #pragma once
 
 #include <jointly/core/episode.hpp>
@@ -29,6 +40,14 @@ constexpr std::size_t kMaxFailureSets = 1000;
 constexpr long long kMaxCycles = 1000000;
 constexpr double kMinTolerance = 1e-9;  // m
 
+struct SampleSpec {
+  int targets = 0;  // 0: no sampled episodes
+  int failures_min = 0, failures_max = 0;
+  std::vector<std::string> pool;  // empty: every joint outside the held legs
+  bool per_generation = true;
+  Vec3 low{0.15, -0.45, 0.05}, high{0.45, 0.05, 1.0};
+};
+
 struct Scenario {
   std::string name;
   std::string source = "scenario";  // where it was read from, for messages
@@ -38,6 +57,8 @@ struct Scenario {
   std::vector<std::vector<std::string>> failure_sets;
   EpisodeOptions episode;
   SpeedProfile speed;  // of the targets and of the tasks without their own; shape none: no speed control
+  SampleSpec sample;
+  std::string heldout;  // a scenario file; empty: none
 };
 
 Scenario read_scenario(const Json& json, const std::string& where);

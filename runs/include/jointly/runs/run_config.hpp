@@ -18,12 +18,15 @@
 //   "gene_bounds": [-4, 0],                       log10 of the smallest and largest gain
 //   "seed": 1, "threads": 2,
 //   "output": "out/energy",                       relative to the working directory
-//   "checkpoint_every": 5                         generations (GA only); 0: never
+//   "checkpoint_every": 5,                        generations (GA only); 0: never
+//   "heldout_every": 5                            generations: the champion's held-out fitness in
+//                                                 history.csv, when the scenario samples or names a
+//                                                 "heldout" file (fitness/scenario.hpp); 0: never
 // }
 //
 // Ranges (integers are read at full width, never narrowed):
 //   population 2 to 10000; elites 0 to population; tournament 1 to 1000;
-//   generations, stall_generations, checkpoint_every 0 to 100000;
+//   generations, stall_generations, checkpoint_every, heldout_every 0 to 100000;
 //   max_evaluations 0 to 10^12, polish_evaluations 1 to 10^12;
 //   crossover_rate, mutation_rate, mutation_sigma 0 to 1; gene_bounds within [-12, 3] (gains up
 //   to kMaxGain); seed 0 to 2^63 - 1; threads 1 to 256.
@@ -64,6 +67,7 @@ struct RunConfig {
   int threads = 1;
   std::string output = "out/run";
   int checkpoint_every = 5;
+  int heldout_every = 5;
   Json source;  // the config as read (scenario inlined), kept in alpha.json
 };
 
