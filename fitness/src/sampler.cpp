@@ -26,9 +26,7 @@ bool draw_posture(const Robot& robot, const Controller& stance, const Eigen::Vec
   for (int i = 0; i < model.size(); ++i) {
     if (stance.holds.held[i]) continue;
     const JointModel& j = model.joints[i];
-    const bool hip = stance.holds.carries_hips[i];
-    const double lo = hip ? std::max(j.lower, q0[i] - kHipSpread) : j.lower, hi = hip ? std::min(j.upper, q0[i] + kHipSpread) : j.upper;
-    q[i] = lo < hi ? uniform(rng, lo, hi) : lo;
+    q[i] = j.lower < j.upper ? uniform(rng, j.lower, j.upper) : j.lower;
   }
   Data data = make_data(model);
   set_configuration(model, data, q);

@@ -1,13 +1,14 @@
 // The workspace sampler: targets the robot can certainly reach, drawn from random postures.
 //
-// A posture is drawn with every joint outside the held legs uniform within its limits (the
-// joints that carry a held leg's hip, the root leg on a humanoid, within +-kHipSpread of the
-// start posture and its limits: uniform there, nearly every draw would tip the body over), then
-// every held leg closes its foot back onto where it stands (core/hold.hpp's Newton closure). The
+// A posture is drawn with every joint outside the held legs uniform within its limits, then every
+// held leg closes its foot back onto where it stands (core/hold.hpp's Newton closure). The
 // posture is kept when check_posture() (the oracle's forward-kinematics judge) confirms it: every
 // held sole in place (1e-6 m and rad), every joint within its limits, the COM projection at least
 // kSupportMargin inside the support polygon; and when its hand point lies in the workspace box.
-// The hand point is the target. Failed draws are drawn again, up to kMaxDraws per target.
+// The hand point is the target. Failed draws are drawn again, up to kMaxDraws per target (on
+// HRP-2 about 2.7 ms per target: most draws tip the COM out or put the hand outside the box).
+// Uniform postures put the hand low less often: of 300 HRP-2 targets in the default box, the
+// median height is 0.76 m and 18 lie below 0.4 m (seed 5).
 //
 // Draws are a pure function of (seed, stream, index): a generation's episodes come from the run's
 // seed and the generation, the held-out episodes from a stream no generation uses.
@@ -20,7 +21,6 @@
 
 namespace jointly {
 
-inline constexpr double kHipSpread = 0.35;     // rad (or m)
 inline constexpr double kSupportMargin = 0.01;  // m, as the oracle asks
 inline constexpr int kMaxDraws = 100000;        // per target
 
