@@ -73,6 +73,7 @@ Evaluator heldout_evaluator(const Robot& robot, const Scenario& scenario, Fitnes
     judge.failure_sets.clear();
   }
   judge.sample = scenario.sample;
+  judge.sample.targets = scenario.sample.heldout_targets;
   Evaluator evaluator(robot, judge, kind);
   evaluator.set_sampled_episodes(sampled_episodes(robot, evaluator.start_posture(), judge, seed, kHeldoutStream));
   return evaluator;

@@ -38,9 +38,11 @@ void read_targets_and_tasks(const Json& json, const std::string& where, Scenario
 }
 
 SampleSpec read_sample(const Json& json, const std::string& where) {
-  require_object(json, where, {"targets", "failures", "resample", "box"});
+  require_object(json, where, {"targets", "heldout_targets", "failures", "resample", "box"});
   SampleSpec s;
   s.targets = static_cast<int>(integer_within(required(json, "targets", where), key_path(where, "targets"), 1, kMaxTargets));
+  s.heldout_targets = s.targets;
+  read_integer(json, "heldout_targets", where, 1, kMaxTargets, s.heldout_targets);
   if (json.contains("failures")) {
     const std::string at = key_path(where, "failures");
     const Json& f = json["failures"];
@@ -125,7 +127,7 @@ Json scenario_json(const Scenario& s) {
   if (!s.start_posture.empty()) j["start_posture"] = s.start_posture;
   if (s.speed.shape != SpeedProfile::Shape::none) j["speed"] = speed_profile_json(s.speed);
   if (s.sample.targets > 0)
-    j["sample"] = {{"targets", s.sample.targets},
+    j["sample"] = {{"targets", s.sample.targets}, {"heldout_targets", s.sample.heldout_targets},
                    {"failures", {{"count", {s.sample.failures_min, s.sample.failures_max}}, {"pool", s.sample.pool}}},
                    {"resample", s.sample.per_generation ? "generation" : "never"},
                    {"box", points_json({s.sample.low, s.sample.high})}};

@@ -43,7 +43,7 @@ class GainProblem {
 };
 
 // What judges a run's champion on episodes it never trained on: the scenario's "heldout" file's
-// episodes, then as many sampled targets as the scenario samples, from kHeldoutStream (a stream
+// episodes, then the sample block's heldout_targets sampled targets, from kHeldoutStream (a stream
 // no generation draws). False when the scenario has neither.
 bool has_heldout(const Scenario& scenario);
 Evaluator heldout_evaluator(const Robot& robot, const Scenario& scenario, FitnessKind kind, std::uint64_t seed);

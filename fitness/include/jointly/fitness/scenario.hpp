@@ -18,9 +18,9 @@
 // b joints from the pool (default: every joint outside the held legs); "generation" draws them
 // anew every generation from (run seed, generation), "never" once from the run seed; the box
 // (default the test grid's, x 0.15..0.45, y -0.45..0.05, z 0.05..1 m) bounds the hand points.
-// "heldout": a scenario file (relative to this one) whose episodes, with N targets of a sampler
-// stream no generation draws, judge the champion at the end of a run.
-// Ranges: N 1 to 10000; 0 <= a <= b <= 1000 (and b at most the pool's size); the box within
+// "heldout": a scenario file (relative to this one) whose episodes, with "heldout_targets" (default
+// N) targets of a sampler stream no generation draws, judge the champion at the end of a run.
+// Ranges: N and heldout_targets 1 to 10000; 0 <= a <= b <= 1000 (and b at most the pool's size); the box within
 // +-1000 m, low below high.
 #pragma once
 
@@ -42,6 +42,7 @@ constexpr double kMinTolerance = 1e-9;  // m
 
 struct SampleSpec {
   int targets = 0;  // 0: no sampled episodes
+  int heldout_targets = 0;  // in the held-out judge
   int failures_min = 0, failures_max = 0;
   std::vector<std::string> pool;  // empty: every joint outside the held legs
   bool per_generation = true;
