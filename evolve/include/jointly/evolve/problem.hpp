@@ -44,6 +44,7 @@ void evaluate_each(const P& problem, std::vector<Individual>& individuals, int t
 class Problem {
  public:
   template <UserProblem P>
+    requires(!std::same_as<P, Problem>)  // a Problem is copied, not wrapped again
   Problem(P problem) : self_(std::make_unique<Held<P>>(std::move(problem))) {}  // NOLINT: a value of any UDP, as pagmo's
   Problem(const Problem& other) : self_(other.self_->clone()) {}
   Problem(Problem&&) noexcept = default;
