@@ -12,6 +12,7 @@
 
 #include <filesystem>
 #include <iostream>
+#include <map>
 #include <memory>
 #include <optional>
 #include <sstream>
@@ -48,23 +49,61 @@ std::string fitness_detail(const GenerationRecord& r, double evals_per_second) {
   return s.str();
 }
 
-std::string history_csv(const std::vector<GenerationRecord>& history) {
+// The champion's held-out fitness by generation, every heldout_every generations. A checkpoint
+// keeps it (its "run" part), so that a resumed run writes the history an uninterrupted one does.
+using HeldoutCurve = std::map<int, double>;
+
+Json curve_json(const HeldoutCurve& curve) {
+  Json j = Json::array();
+  for (const auto& [generation, fitness] : curve) j.push_back({generation, fitness});
+  return j;
+}
+
+HeldoutCurve curve_from_json(const Json& run, const std::string& where) {
+  HeldoutCurve curve;
+  if (run.is_null()) return curve;
+  require_object(run, where, {"heldout_curve"});
+  const std::string at = key_path(where, "heldout_curve");
+  const Json& points = array(required(run, "heldout_curve", where), at, "[generation, fitness] pairs");
+  for (std::size_t k = 0; k < points.size(); ++k) {
+    const std::string point = at + "[" + std::to_string(k) + "]";
+    const Json& p = array(points[k], point, "[generation, fitness]");
+    if (p.size() != 2) throw InputError(point + ": expected [generation, fitness], got " + shown(p));
+    curve[static_cast<int>(integer_within(p[0], point + "[0]", 0, kMaxGenerations))] = finite_number(p[1], point + "[1]");
+  }
+  return curve;
+}
+
+// One row per generation; with a held-out judge, its fitness where the curve has one.
+std::string history_csv(const std::vector<GenerationRecord>& history, const HeldoutCurve* curve) {
   std::ostringstream s;
   s.precision(17);
   s << "generation,evaluations,best_fitness,mean_fitness,reached,episodes,time_s,distance_m,energy_J,smoothness,chatter,"
-       "chatter_worst_joint\n";
+       "chatter_worst_joint" << (curve ? ",heldout_fitness" : "") << "\n";
   for (const GenerationRecord& r : history) {
     const MotionMetrics& m = r.champion.mean;
     s << r.generation << ',' << r.evaluations << ',' << r.best << ',' << r.mean << ',' << r.champion.reached << ','
       << r.champion.episodes << ',' << m.time << ',' << m.distance << ',' << m.energy << ',' << m.smoothness << ','
-      << m.chatter << ',' << m.chatter_worst_joint << '\n';
+      << m.chatter << ',' << m.chatter_worst_joint;
+    if (curve) {
+      s << ',';
+      if (const auto it = curve->find(r.generation); it != curve->end()) s << it->second;
+    }
+    s << '\n';
   }
   return s.str();
 }
 
-Json alpha_json(const Robot& robot, const RunConfig& c, const GainProblem& problem, const Individual& champion) {
+Json evaluation_json(const Evaluation& e) {
+  return {{"fitness", e.fitness}, {"worst", e.worst}, {"episodes", e.episodes}, {"reached", e.reached},
+          {"metrics", metrics_json(e.mean)}, {"largest_metrics", metrics_json(e.largest)},
+          {"fitness_by_kind", fitness_by_kind_json(e)}};
+}
+
+Json alpha_json(const Robot& robot, const RunConfig& c, const GainProblem& problem, const Individual& champion,
+                const std::optional<Evaluation>& heldout) {
   const Evaluation& e = champion.evaluation;
-  return {{"robot", robot.model.name},
+  Json j = {{"robot", robot.model.name},
           {"fitness", {{"name", fitness_name(c.fitness)}, {"value", e.fitness}, {"worst", e.worst},
                        {"episodes", e.episodes}, {"reached", e.reached}}},
           {"metrics", metrics_json(e.mean)},
@@ -73,31 +112,45 @@ Json alpha_json(const Robot& robot, const RunConfig& c, const GainProblem& probl
           {"seed", c.seed},
           {"config", result_config(c)},
           {"gains", gains_json(robot, problem.gains(champion.genes))}};
+  if (heldout) j["heldout"] = evaluation_json(*heldout);
+  return j;
 }
 
-// Continues from the checkpoint in `dir` when asked to and there is one, else starts afresh.
-void start_or_resume(Optimizer& optimizer, const RunConfig& c, const fs::path& checkpoint, bool resume) {
+// The champion on the held-out episodes, its episodes evaluated in parallel.
+Evaluation judged(const GainProblem& judge, const Individual& champion, int threads) {
+  std::vector<Individual> one{{champion.genes, {}}};
+  judge.evaluate_all(one, threads);
+  return one.front().evaluation;
+}
+
+// Continues from the checkpoint in `dir` when asked to and there is one, else starts afresh; the
+// held-out curve so far.
+HeldoutCurve start_or_resume(Optimizer& optimizer, const RunConfig& c, const fs::path& checkpoint, bool resume) {
   std::error_code ec;
   if (resume && fs::exists(fs::symlink_status(checkpoint, ec))) {
-    restore_checkpoint(optimizer, read_json_file(checkpoint.string()), checkpoint.string(), result_config(c));
-    return;
+    const std::string where = checkpoint.string();
+    const Json run = restore_checkpoint(optimizer, read_json_file(where), where, result_config(c));
+    return curve_from_json(run, key_path(where, "run"));
   }
   if (resume) std::cerr << "jointly: no checkpoint in " << checkpoint.parent_path().string() << ", starting afresh\n";
   optimizer.start(c.threads);
+  return {};
 }
 
 // On islands every one resumes or none: an island whose checkpoint is refused stops the others
 // before they wait for it at the first migration.
-void start_or_resume_together(Optimizer& optimizer, const RunConfig& c, const fs::path& checkpoint, bool resume,
-                              const IslandNetwork& network) {
+HeldoutCurve start_or_resume_together(Optimizer& optimizer, const RunConfig& c, const fs::path& checkpoint, bool resume,
+                                      const IslandNetwork& network) {
   std::string refused;
+  HeldoutCurve curve;
   try {
-    start_or_resume(optimizer, c, checkpoint, resume);
+    curve = start_or_resume(optimizer, c, checkpoint, resume);
   } catch (const InputError& e) {
     refused = e.what();
   }
   if (!network.all(refused.empty()))
     throw InputError(refused.empty() ? "--resume: another island's checkpoint was refused" : refused);
+  return curve;
 }
 
 std::string islands_csv(const std::vector<IslandReport>& reports) {
@@ -123,13 +176,15 @@ std::string islands_csv(const std::vector<IslandReport>& reports) {
 struct RunResult {
   const Individual& champion;
   const std::vector<GenerationRecord>& history;
+  std::optional<Evaluation> heldout;  // the champion on the held-out episodes, if any
+  const HeldoutCurve* curve;          // history.csv's heldout_fitness column, if any
   std::optional<std::size_t> island;
   std::string islands_csv;
 };
 
 void write_result(const Robot& robot, const RunConfig& c, const GainProblem& problem, const fs::path& dir, const RunResult& r) {
-  Json alpha = alpha_json(robot, c, problem, r.champion);
-  std::vector<OutputFile> files = {{(dir / "history.csv").string(), history_csv(r.history)}};
+  Json alpha = alpha_json(robot, c, problem, r.champion, r.heldout);
+  std::vector<OutputFile> files = {{(dir / "history.csv").string(), history_csv(r.history, r.curve)}};
   if (r.island) {
     alpha["island"] = *r.island;
     files.push_back({(dir / "islands.csv").string(), r.islands_csv});
@@ -152,7 +207,9 @@ void run(EvolveCommand cmd) {
   if (cmd.islands && !IslandNetwork::compiled_in())
     throw InputError("--islands: this jointly was built without MPI (scripts/setup installs libopenmpi-dev; rebuild)");
   const Robot robot = load_robot(c.robot, c.profile.empty() ? std::nullopt : std::optional(c.profile));
-  GainProblem gain_problem(Evaluator(robot, c.scenario, c.fitness), c.gene_min, c.gene_max);
+  GainProblem gain_problem(Evaluator(robot, c.scenario, c.fitness), c.gene_min, c.gene_max, c.seed);
+  std::optional<GainProblem> judge;
+  if (has_heldout(c.scenario)) judge.emplace(heldout_evaluator(robot, c.scenario, c.fitness, c.seed), c.gene_min, c.gene_max);
   const Genes start = gain_problem.genes(robot.default_gains);
   std::optional<IslandNetwork> network;
   if (cmd.islands) network.emplace();
@@ -174,12 +231,23 @@ void run(EvolveCommand cmd) {
 
   const fs::path checkpoint =
       dir / (network ? "checkpoint-island-" + std::to_string(network->rank()) + ".json" : std::string("checkpoint.json"));
-  auto save = [&] { write_json_atomically(checkpoint.string(), checkpoint_json(*optimizer, result_config(c))); };
+  // One run judges its champion every heldout_every generations (the curve, kept in its
+  // checkpoint); islands judge only the final champion of the best island.
+  const bool judges_curve = judge && !network;
+  HeldoutCurve curve;
+  auto save = [&] {
+    const Json run = judges_curve ? Json{{"heldout_curve", curve_json(curve)}} : Json(nullptr);
+    write_json_atomically(checkpoint.string(), checkpoint_json(*optimizer, result_config(c), run));
+  };
+  auto judge_champion = [&] {
+    const int generation = optimizer->history().back().generation;
+    if (judges_curve && c.heldout_every > 0 && generation % c.heldout_every == 0)
+      curve[generation] = judged(*judge, optimizer->champion(), c.threads).fitness;
+  };
   ProgressBar bar(optimizer->budget());
-  if (network)
-    start_or_resume_together(*optimizer, c, checkpoint, cmd.resume, *network);
-  else
-    start_or_resume(*optimizer, c, checkpoint, cmd.resume);
+  curve = network ? start_or_resume_together(*optimizer, c, checkpoint, cmd.resume, *network)
+                  : start_or_resume(*optimizer, c, checkpoint, cmd.resume);
+  if (!cmd.resume || curve.empty()) judge_champion();
   const long evaluations_before = optimizer->evaluations();
   if (leader && !optimizer->history().empty()) bar.update(evaluations_before, fitness_detail(optimizer->history().back(), 0));
   optimizer->on_record([&](const GenerationRecord& r) {
@@ -194,20 +262,27 @@ void run(EvolveCommand cmd) {
       return;
     }
     optimizer->step(c.threads);
+    judge_champion();
     const int generation = optimizer->history().back().generation;
     if (optimizer->pausable() && c.checkpoint_every > 0 && generation % c.checkpoint_every == 0) save();
   }
   if (leader) bar.finish();
   if (optimizer->pausable()) save();
   const GainProblem& problem = *optimizer->problem().extract<GainProblem>();
+  auto heldout = [&](const Individual& champion) {
+    return judge ? std::optional<Evaluation>(judged(*judge, champion, c.threads)) : std::nullopt;
+  };
   if (!network) {
-    write_result(robot, c, problem, dir, {optimizer->champion(), optimizer->history(), std::nullopt, ""});
+    const Individual& champion = optimizer->champion();
+    write_result(robot, c, problem, dir,
+                 {champion, optimizer->history(), heldout(champion), judges_curve ? &curve : nullptr, std::nullopt, ""});
     return;
   }
   const std::vector<IslandReport> reports = gather_reports(*network, *optimizer, island->migrations());
   if (!leader) return;
   const std::size_t best = best_island(reports);
-  write_result(robot, c, problem, dir, {reports[best].champion, reports[best].history, best, islands_csv(reports)});
+  const Individual& champion = reports[best].champion;
+  write_result(robot, c, problem, dir, {champion, reports[best].history, heldout(champion), nullptr, best, islands_csv(reports)});
 }
 
 }  // namespace

@@ -19,13 +19,16 @@
 //   "seed": 1, "threads": 2,
 //   "output": "out/energy",                       relative to the working directory
 //   "checkpoint_every": 5,                        generations (GA only); 0: never
+//   "heldout_every": 5,                           generations: the champion's held-out fitness in
+//                                                 history.csv, when the scenario samples or names a
+//                                                 "heldout" file (fitness/scenario.hpp); 0: never
 //   "migration": {"every": 5, "count": 2,         for `evolve --islands` (MPI): every `every`
 //                 "topology": "ring" | "full"}    generations each island sends its `count` best
 // }
 //
 // Ranges (integers are read at full width, never narrowed):
 //   population 2 to 10000; elites 0 to population; tournament 1 to 1000;
-//   generations, stall_generations, checkpoint_every 0 to 100000;
+//   generations, stall_generations, checkpoint_every, heldout_every 0 to 100000;
 //   max_evaluations 0 to 10^12, polish_evaluations 1 to 10^12;
 //   migration.every 0 (never) to 100000, migration.count 0 to population;
 //   crossover_rate, mutation_rate, mutation_sigma 0 to 1; gene_bounds within [-12, 3] (gains up
@@ -69,6 +72,7 @@ struct RunConfig {
   std::string output = "out/run";
   int checkpoint_every = 5;
   MigrationSettings migration;
+  int heldout_every = 5;
   Json source;  // the config as read (scenario inlined), kept in alpha.json
 };
 
