@@ -240,8 +240,9 @@ void run(EvolveCommand cmd) {
     write_json_atomically(checkpoint.string(), checkpoint_json(*optimizer, result_config(c), run));
   };
   auto judge_champion = [&] {
+    if (!judges_curve || optimizer->history().empty()) return;  // NLopt records nothing before its step
     const int generation = optimizer->history().back().generation;
-    if (judges_curve && c.heldout_every > 0 && generation % c.heldout_every == 0)
+    if (c.heldout_every > 0 && generation % c.heldout_every == 0)
       curve[generation] = judged(*judge, optimizer->champion(), c.threads).fitness;
   };
   ProgressBar bar(optimizer->budget());
