@@ -17,13 +17,6 @@ double uniform(std::mt19937_64& rng, double lo, double hi) { return std::uniform
 // Fresh distributions for every draw, so that the generator alone is the state to checkpoint.
 double gaussian(std::mt19937_64& rng, double sigma) { return std::normal_distribution<double>(0.0, sigma)(rng); }
 
-// Champion first; ties keep the earlier individual.
-void sort_by_fitness(std::vector<Individual>& population) {
-  std::stable_sort(population.begin(), population.end(), [](const Individual& a, const Individual& b) {
-    return a.evaluation.fitness < b.evaluation.fitness;
-  });
-}
-
 GenerationRecord record(const GaState& s) {
   double mean = 0;
   for (const Individual& i : s.population) mean += i.evaluation.fitness;

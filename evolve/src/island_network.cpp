@@ -14,8 +14,6 @@ std::optional<Topology> topology_named(std::string_view name) {
   return std::nullopt;
 }
 
-std::string_view topology_name(Topology topology) { return topology == Topology::ring ? "ring" : "full"; }
-
 std::vector<int> migration_sources(Topology topology, int rank, int islands) {
   if (islands < 2) return {};
   if (topology == Topology::ring) return {(rank + islands - 1) % islands};

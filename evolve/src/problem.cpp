@@ -20,11 +20,10 @@ void parallel_for_each_index(std::size_t count, int threads, const std::function
   });
 }
 
-std::size_t best_index(const std::vector<Individual>& individuals) {
-  std::size_t best = 0;
-  for (std::size_t k = 1; k < individuals.size(); ++k)
-    if (individuals[k].evaluation.fitness < individuals[best].evaluation.fitness) best = k;
-  return best;
+void sort_by_fitness(std::vector<Individual>& individuals) {
+  std::stable_sort(individuals.begin(), individuals.end(), [](const Individual& a, const Individual& b) {
+    return a.evaluation.fitness < b.evaluation.fitness;
+  });
 }
 
 }  // namespace jointly

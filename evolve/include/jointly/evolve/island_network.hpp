@@ -19,7 +19,6 @@ namespace jointly {
 enum class Topology { ring, full };
 
 std::optional<Topology> topology_named(std::string_view name);  // "ring", "full"
-std::string_view topology_name(Topology topology);
 
 // The islands that island `rank` of `islands` receives from, in rank order (none when alone).
 std::vector<int> migration_sources(Topology topology, int rank, int islands);

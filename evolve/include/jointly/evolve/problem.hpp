@@ -123,7 +123,7 @@ void evaluate_each(const P& problem, std::vector<Individual>& individuals, int t
                           [&](std::size_t k) { individuals[k].evaluation = problem.evaluate(individuals[k].genes); });
 }
 
-// Index of the best (lowest fitness; ties to the lowest index).
-std::size_t best_index(const std::vector<Individual>& individuals);
+// Best (lowest fitness) first; ties keep their order.
+void sort_by_fitness(std::vector<Individual>& individuals);
 
 }  // namespace jointly
