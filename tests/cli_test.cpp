@@ -145,6 +145,14 @@ TEST_F(Cli, BadProfilesAreRejected) {
                   {"p.json", "soles[0].x"});
   expect_rejected("robot --profile " + file("p.json", R"({"postures": {"up": {"RLEG_JOINT3": 3.5}}})"),
                   {"p.json", "postures.up.RLEG_JOINT3", "limits"});
+  // Collision shapes: a mesh (what a URDF's mesh-only link has), an unknown kind, a negative radius.
+  const std::string hand = R"({"hand": {"link": "RARM_LINK6"}, "collision": {"shapes": [{"link": "RARM_LINK6", )";
+  expect_rejected("robot --profile " + file("p.json", hand + R"("kind": "mesh", "filename": "hand.stl"}]}})"),
+                  {"p.json", "collision.shapes[0].kind", "mesh"});
+  expect_rejected("robot --profile " + file("p.json", hand + R"("kind": "cone", "radius": 0.1}]}})"),
+                  {"p.json", "collision.shapes[0].kind", "cone"});
+  expect_rejected("robot --profile " + file("p.json", hand + R"("kind": "sphere", "centre": [0, 0, 0], "radius": -0.1}]}})"),
+                  {"p.json", "collision.shapes[0].radius"});
   expect_rejected("reach --target 0.2 -0.1 0.5 --alpha " + file("a.json", R"({"gains": {"RARM_JOINT3": {"alpha_target": -1}}})"),
                   {"a.json", "RARM_JOINT3", "alpha_target"});
 }

@@ -4,6 +4,8 @@
 // targets that drag the right arm across the body, to the left hip and behind the back.
 #include "support/hrp2_episodes.hpp"
 
+#include <jointly/fitness/fitness.hpp>
+
 #include <gtest/gtest.h>
 
 namespace jointly {
@@ -120,6 +122,45 @@ TEST_F(Hrp2Obstacles, FarObstaclesChangeNothingBitForBit) {
   EXPECT_EQ(plain.episode.cycles, far.episode.cycles);
   EXPECT_EQ(plain.episode.final_distance, far.episode.final_distance);
   EXPECT_GT(far.episode.min_clearance_obstacles, 1.0);
+}
+
+// The evaluator's smallest clearance is the smallest of its episodes', measured here from every
+// cycle; two of the three obstacles sit in the hand's way.
+TEST_F(Hrp2Obstacles, AnEvaluationReportsTheSmallestClearanceOfItsEpisodes) {
+  const Scenario scenario = read_scenario(Json::parse(R"({"name": "three obstacles", "tasks": [
+      {"waypoints": [[0.35, -0.2, 0.8]], "obstacles": [{"kind": "sphere", "centre": [0.213, -0.271, 0.743], "radius": 0.05}]},
+      {"waypoints": [[0.35, -0.2, 0.8]], "obstacles": [{"kind": "capsule", "a": [0.22, -0.6, 0.74], "b": [0.22, 0.0, 0.74], "radius": 0.02}]},
+      {"waypoints": [[0.25, -0.15, 0.05]], "obstacles": [{"kind": "sphere", "centre": [2, 2, 2], "radius": 0.1}]}]})"),
+                                              "three obstacles");
+  const Evaluator evaluator(stance.robot, scenario, FitnessKind::energy);
+  const Evaluation e = evaluator.evaluate(stance.robot.default_gains);
+  double smallest = std::numeric_limits<double>::infinity();
+  for (const EpisodeSpec& spec : evaluator.episodes())
+    stance.run(spec.task, scenario.episode, spec.failed, [&smallest](const CycleState& s) {
+      smallest = std::min({smallest, s.clearance.min_obstacle, s.clearance.min_self});
+    });
+  EXPECT_EQ(e.min_clearance, smallest);
+  EXPECT_GT(e.min_clearance, 0);
+  EXPECT_LT(e.min_clearance, ClearanceOptions{}.influence);  // the avoidance acted
+  EXPECT_EQ(e.collided, 0);
+  EXPECT_EQ(e.reached, 3);
+}
+
+// A collision scores as a miss, whatever the metric; the evaluation counts it and keeps the
+// deepest penetration as its smallest clearance.
+TEST_F(Hrp2Obstacles, ACollisionScoresAsAMiss) {
+  const Evaluator evaluator(stance.robot, read_scenario(Json::parse(R"({"targets": [[0.3, -0.2, 0.6]]})"), "one"),
+                            FitnessKind::energy);
+  EpisodeResult reached{Outcome::reached, 0.001, {}, 0.02};
+  reached.metrics.energy = 40;
+  EpisodeResult collided{Outcome::collided, 0.1, {}, -0.004};
+  collided.metrics.energy = 10;  // cheaper, but a failure
+  const EpisodeResult no_obstacle{Outcome::reached, 0.001, {}, std::numeric_limits<double>::infinity()};
+  const Evaluation e = evaluator.aggregate({reached, collided, no_obstacle});
+  EXPECT_EQ(e.collided, 1);
+  EXPECT_EQ(e.reached, 2);
+  EXPECT_EQ(e.min_clearance, -0.004);
+  EXPECT_DOUBLE_EQ(e.fitness, (40 + kMissPenalty + kMissPerMetre * 0.1 + 0) / 3);
 }
 
 }  // namespace

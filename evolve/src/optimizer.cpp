@@ -15,14 +15,17 @@ void Optimizer::restore(const Json&, const std::string& where) {
 }
 
 Json evaluation_state_json(const Evaluation& e) {
-  return {{"fitness", e.fitness}, {"worst", e.worst}, {"episodes", e.episodes}, {"reached", e.reached},
-          {"metrics", metrics_json(e.mean)}, {"largest_metrics", metrics_json(e.largest)},
-          {"fitness_by_kind", e.fitness_by_kind}};
+  Json j = {{"fitness", e.fitness}, {"worst", e.worst}, {"episodes", e.episodes}, {"reached", e.reached},
+            {"metrics", metrics_json(e.mean)}, {"largest_metrics", metrics_json(e.largest)},
+            {"fitness_by_kind", e.fitness_by_kind}};
+  put_collisions(j, e);
+  return j;
 }
 
 // Every number finite, every count an integer within its range.
 Evaluation evaluation_from_json(const Json& j, const std::string& where) {
-  require_object(j, where, {"fitness", "worst", "episodes", "reached", "metrics", "largest_metrics", "fitness_by_kind"});
+  require_object(j, where, {"fitness", "worst", "episodes", "reached", "metrics", "largest_metrics", "fitness_by_kind",
+                            "collided", "min_clearance_m"});
   auto number = [&](const Json& object, const char* key, const std::string& at) {
     return finite_number(required(object, key, at), key_path(at, key));
   };
@@ -33,6 +36,7 @@ Evaluation evaluation_from_json(const Json& j, const std::string& where) {
   e.reached = static_cast<int>(integer_within(required(j, "reached", where), key_path(where, "reached"), 0, e.episodes));
   e.mean = metrics_from_json(required(j, "metrics", where), key_path(where, "metrics"));
   e.largest = metrics_from_json(required(j, "largest_metrics", where), key_path(where, "largest_metrics"));
+  read_collisions(j, where, e);
   const std::string kinds_where = key_path(where, "fitness_by_kind");
   const std::size_t kinds_count = e.fitness_by_kind.size();
   const std::string expected = std::to_string(kinds_count) + " numbers";

@@ -3,6 +3,7 @@
 #include <jointly/core/error.hpp>
 
 #include <algorithm>
+#include <cmath>
 
 namespace jointly {
 
@@ -61,7 +62,7 @@ EpisodeResult Evaluator::run(const Gains& gains, const EpisodeSpec& episode) con
   MetricsRecorder recorder(robot_.model, controller.period, episode.task);
   const Episode e = run_episode(robot_.model, controller, q0_, episode.task, scenario_.episode,
                                 [&recorder](const CycleState& s) { recorder.observe(s); });
-  return {e.outcome, e.final_distance, recorder.metrics()};
+  return {e.outcome, e.final_distance, recorder.metrics(), std::min(e.min_clearance_obstacles, e.min_clearance_self)};
 }
 
 Evaluation Evaluator::evaluate(const Gains& gains) const {
@@ -96,6 +97,8 @@ Evaluation Evaluator::aggregate(const std::vector<EpisodeResult>& results) const
     ev.worst = std::max(ev.worst, score);
     for (std::size_t k = 0; k < kFitnessKinds.size(); ++k) ev.fitness_by_kind[k] += episode_score(r, kFitnessKinds[k]);
     ev.reached += r.outcome == Outcome::reached;
+    ev.collided += r.outcome == Outcome::collided;
+    ev.min_clearance = std::min(ev.min_clearance, r.min_clearance);
     for_each_metric(ev.mean, r.metrics, [](double& sum, double v) { sum += v; });
     for_each_metric(ev.largest, r.metrics, [](double& most, double v) { most = std::max(most, v); });
   }
@@ -132,6 +135,18 @@ Json fitness_by_kind_json(const Evaluation& e) {
   Json j = Json::object();
   for (std::size_t k = 0; k < kFitnessKinds.size(); ++k) j[std::string(fitness_name(kFitnessKinds[k]))] = e.fitness_by_kind[k];
   return j;
+}
+
+void put_collisions(Json& j, const Evaluation& e) {
+  j["collided"] = e.collided;
+  if (std::isfinite(e.min_clearance)) j["min_clearance_m"] = e.min_clearance;
+}
+
+void read_collisions(const Json& j, const std::string& where, Evaluation& e) {
+  if (j.contains("collided"))
+    e.collided = static_cast<int>(integer_within(j["collided"], key_path(where, "collided"), 0, e.episodes));
+  if (j.contains("min_clearance_m"))
+    e.min_clearance = finite_number(j["min_clearance_m"], key_path(where, "min_clearance_m"));
 }
 
 }  // namespace jointly

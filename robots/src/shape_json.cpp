@@ -79,6 +79,8 @@ Shape read_shape(const Json& json, const std::string& where, ShapeUse use) {
   if (!json.is_object()) throw InputError(where + ": expected a shape {\"kind\": ...}, got " + shown(json));
   const std::string name = text(required(json, "kind", where), key_path(where, "kind"));
   const auto kind = kind_named(name);
+  if (name == "mesh")  // what a URDF's mesh-only link has: jointly measures primitive shapes only
+    throw InputError(key_path(where, "kind") + ": 'mesh' is not a shape jointly measures; give the link capsules, spheres or boxes");
   if (!kind || (*kind == ShapeKind::half_space && use == ShapeUse::body))
     throw InputError(key_path(where, "kind") + ": unknown shape kind '" + name + "' (sphere, capsule, box" +
                      (use == ShapeUse::obstacle ? ", half_space)" : ")"));

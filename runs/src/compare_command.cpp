@@ -10,6 +10,7 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
+#include <cmath>
 #include <filesystem>
 #include <iomanip>
 #include <iostream>
@@ -39,12 +40,31 @@ struct Row {
 
 Json row_json(const Row& r) {
   const Evaluation& e = r.evaluation;
-  return {{"name", r.name},
-          {"episodes", e.episodes},
-          {"reached", e.reached},
-          {"fitness", fitness_by_kind_json(e)},
-          {"metrics", metrics_json(e.mean)},
-          {"largest_metrics", metrics_json(e.largest)}};
+  Json j = {{"name", r.name},
+            {"episodes", e.episodes},
+            {"reached", e.reached},
+            {"fitness", fitness_by_kind_json(e)},
+            {"metrics", metrics_json(e.mean)},
+            {"largest_metrics", metrics_json(e.largest)}};
+  put_collisions(j, e);
+  return j;
+}
+
+// The smallest clearance, where one was measured: in metres for the CSV (else empty) and in
+// millimetres for the table (else "-").
+std::string clearance_csv(double clearance) {
+  if (!std::isfinite(clearance)) return "";
+  std::ostringstream s;
+  s.precision(10);
+  s << clearance;
+  return s.str();
+}
+
+std::string clearance_mm(double clearance) {
+  if (!std::isfinite(clearance)) return "-";
+  std::ostringstream s;
+  s << std::fixed << std::setprecision(1) << 1000 * clearance;
+  return s.str();
 }
 
 std::string csv(const std::vector<Row>& rows) {
@@ -53,14 +73,15 @@ std::string csv(const std::vector<Row>& rows) {
   s << "name,episodes,reached";
   for (FitnessKind k : kFitnessKinds) s << ",fitness_" << fitness_name(k);
   s << ",time_s,distance_m,energy_J,smoothness,max_path_deviation_m,mean_path_deviation_m,chatter,chatter_worst_joint,"
-       "largest_chatter,largest_chatter_worst_joint,speed_error_mps\n";
+       "largest_chatter,largest_chatter_worst_joint,speed_error_mps,collided,min_clearance_m\n";
   for (const Row& r : rows) {
     const Evaluation& e = r.evaluation;
     s << r.name << ',' << e.episodes << ',' << e.reached;
     for (double f : e.fitness_by_kind) s << ',' << f;
     s << ',' << e.mean.time << ',' << e.mean.distance << ',' << e.mean.energy << ',' << e.mean.smoothness << ','
       << e.mean.max_path_deviation << ',' << e.mean.mean_path_deviation << ',' << e.mean.chatter << ',' << e.mean.chatter_worst_joint << ',' << e.largest.chatter << ','
-      << e.largest.chatter_worst_joint << ',' << e.mean.speed_error << '\n';
+      << e.largest.chatter_worst_joint << ',' << e.mean.speed_error << ',' << e.collided << ','
+      << clearance_csv(e.min_clearance) << '\n';
   }
   return s.str();
 }
@@ -70,7 +91,8 @@ void print_table(const std::string& scenario, const std::vector<Row>& rows) {
   std::cout << std::left << std::setw(28) << "gains" << std::right << std::setw(9) << "reached" << std::setw(12)
             << "f_time" << std::setw(12) << "f_dist" << std::setw(12) << "f_energy" << std::setw(9) << "time s"
             << std::setw(9) << "dist m" << std::setw(10) << "energy J" << std::setw(12) << "jerk^2" << std::setw(10)
-            << "dev mm" << std::setw(10) << "chatter" << std::setw(12) << "worst jt" << std::setw(12) << "v err mm/s" << "\n";  // mean chatter; the worst joint of the worst episode
+            << "dev mm" << std::setw(10) << "chatter" << std::setw(12) << "worst jt" << std::setw(12) << "v err mm/s"
+            << std::setw(12) << "min clr mm" << "\n";  // mean chatter; the worst joint of the worst episode
   for (const Row& r : rows) {
     const Evaluation& e = r.evaluation;
     std::cout << std::left << std::setw(28) << r.name << std::right << std::setw(6) << e.reached << "/" << std::setw(2)
@@ -81,7 +103,8 @@ void print_table(const std::string& scenario, const std::vector<Row>& rows) {
               << e.mean.smoothness << std::fixed << std::setprecision(1) << std::setw(10)
               << 1000 * e.mean.mean_path_deviation << std::setprecision(2) << std::setw(10) << e.mean.chatter
               << std::setw(12) << e.largest.chatter_worst_joint << std::setprecision(1) << std::setw(12)
-              << 1000 * e.mean.speed_error << std::defaultfloat << "\n";
+              << 1000 * e.mean.speed_error << std::setw(12) << clearance_mm(e.min_clearance)
+              << std::defaultfloat << "\n";
   }
 }
 

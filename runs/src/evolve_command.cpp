@@ -95,9 +95,11 @@ std::string history_csv(const std::vector<GenerationRecord>& history, const Held
 }
 
 Json evaluation_json(const Evaluation& e) {
-  return {{"fitness", e.fitness}, {"worst", e.worst}, {"episodes", e.episodes}, {"reached", e.reached},
-          {"metrics", metrics_json(e.mean)}, {"largest_metrics", metrics_json(e.largest)},
-          {"fitness_by_kind", fitness_by_kind_json(e)}};
+  Json j = {{"fitness", e.fitness}, {"worst", e.worst}, {"episodes", e.episodes}, {"reached", e.reached},
+            {"metrics", metrics_json(e.mean)}, {"largest_metrics", metrics_json(e.largest)},
+            {"fitness_by_kind", fitness_by_kind_json(e)}};
+  put_collisions(j, e);
+  return j;
 }
 
 Json alpha_json(const Robot& robot, const RunConfig& c, const GainProblem& problem, const Individual& champion,
@@ -112,6 +114,7 @@ Json alpha_json(const Robot& robot, const RunConfig& c, const GainProblem& probl
           {"seed", c.seed},
           {"config", result_config(c)},
           {"gains", gains_json(robot, problem.gains(champion.genes))}};
+  put_collisions(j["fitness"], e);
   if (heldout) j["heldout"] = evaluation_json(*heldout);
   return j;
 }

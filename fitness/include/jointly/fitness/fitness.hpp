@@ -2,8 +2,9 @@
 //
 // Each episode scores its metric (time in s, hand distance in m, energy in J, deviation, the mean
 // path deviation in m, chatter in joint reversals per second, or the speed tracking error in m/s)
-// when the hand reached the target, capped at kReachedCap; an episode that did not reach (fell, stalled, hit
-// the cycle limit) scores kMissPenalty + kMissPerMetre x its final distance in m. The fitness is
+// when the hand reached the target, capped at kReachedCap; an episode that did not reach (fell,
+// stalled, hit the cycle limit, collided with an obstacle or with itself) scores kMissPenalty +
+// kMissPerMetre x its final distance in m: a collision is a failure, like a fall. The fitness is
 // the mean score over the scenario's episodes, so with up to 1000 episodes any candidate that
 // reaches everywhere beats any candidate that misses once; among those that miss, fewer misses
 // and closer misses are better.
@@ -13,6 +14,7 @@
 #include <jointly/fitness/scenario.hpp>
 
 #include <array>
+#include <limits>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -35,6 +37,10 @@ struct EpisodeResult {
   Outcome outcome = Outcome::cycle_limit;
   double final_distance = 0;
   MotionMetrics metrics;
+  // m, the smallest clearance of the episode, to an obstacle or between the robot's own bodies
+  // (infinity: nothing measured). Not a MotionMetrics field: it aggregates by its minimum, not
+  // by a mean.
+  double min_clearance = std::numeric_limits<double>::infinity();
 };
 
 double episode_score(const EpisodeResult& result, FitnessKind kind);
@@ -46,6 +52,8 @@ struct Evaluation {
   int reached = 0;
   MotionMetrics mean;     // every metric, averaged over all episodes
   MotionMetrics largest;  // every metric's largest value over the episodes
+  int collided = 0;       // episodes that ended collided (scored as misses)
+  double min_clearance = std::numeric_limits<double>::infinity();  // m, the smallest over the episodes
   std::array<double, kFitnessKinds.size()> fitness_by_kind{};  // the mean score under each kind, in kFitnessKinds' order
 };
 
@@ -85,5 +93,10 @@ MotionMetrics metrics_from_json(const Json& j, const std::string& where);
 // {"time": f, "distance": f, "energy": f, "deviation": f, "chatter": f, "speed_error": f}: the
 // fitness under each kind.
 Json fitness_by_kind_json(const Evaluation& e);
+// Adds {"collided": n, "min_clearance_m": d} to an evaluation's JSON; the clearance only where one
+// was measured (JSON has no infinity).
+void put_collisions(Json& j, const Evaluation& e);
+// The inverse: both keys optional (absent: none collided, nothing measured), `where` names `j`.
+void read_collisions(const Json& j, const std::string& where, Evaluation& e);
 
 }  // namespace jointly
