@@ -141,4 +141,14 @@ Json obstacles_json(const std::vector<Shape>& obstacles) {
   return list;
 }
 
+Json world_shapes_json(const Model& model, const CollisionModel& collision, const Data& data) {
+  Json shapes = Json::array();
+  for (const BodyShape& s : collision.shapes) {
+    Json shape = shape_json(transformed(world_frame(model, data, s.body), s.shape));
+    shape["link"] = s.link;
+    shapes.push_back(shape);
+  }
+  return shapes;
+}
+
 }  // namespace jointly

@@ -7,10 +7,12 @@
 #include <jointly/fitness/scenario.hpp>
 #include <jointly/fitness/task_file.hpp>
 #include <jointly/runs/commands.hpp>
+#include <jointly/robots/shape_json.hpp>
 #include <jointly/runs/output.hpp>
 
 #include <cmath>
 #include <iostream>
+#include <limits>
 #include <memory>
 #include <sstream>
 
@@ -149,6 +151,24 @@ Json trace_json(const Robot& robot, const Episode& e, SpeedProfile::Mode speed_m
   return {{"joints", joints}, {"skeleton", skeleton_json(model)}, {"trace", cycles}};
 }
 
+// The robot's shapes at the cycle of the episode's smallest clearance (its last cycle where none
+// was measured), for the picture of the closest approach.
+Json closest_approach_json(const Robot& robot, const Episode& e) {
+  std::size_t closest = e.trace.size() - 1;
+  double smallest = std::numeric_limits<double>::infinity();
+  for (std::size_t k = 0; k < e.trace.size(); ++k)
+    if (const double d = std::min(e.trace[k].clearance_obstacles, e.trace[k].clearance_self); d < smallest) {
+      smallest = d;
+      closest = k;
+    }
+  Data data = make_data(robot.model);
+  set_configuration(robot.model, data, e.trace[closest].q);
+  forward_kinematics(robot.model, data);
+  Json j = {{"cycle", closest}, {"shapes", world_shapes_json(robot.model, robot.collision, data)}};
+  put_clearance(j, "clearance", smallest);
+  return j;
+}
+
 void run(ReachCommand c) {
   const Task task = task_of(c);
   if (!c.out_file.empty()) check_writable_file(c.out_file);
@@ -173,6 +193,7 @@ void run(ReachCommand c) {
     for (const Vec2& v : controller.support.vertices) full["support_polygon"].push_back({v.x(), v.y()});
     if (!controller.support.empty()) full["support_centre"] = {controller.support.centre.x(), controller.support.centre.y()};
     full.update(trace_json(robot, e, task.speed.mode));
+    if (!robot.collision.empty() && !e.trace.empty()) full["closest_approach"] = closest_approach_json(robot, e);
     write_json_atomically(c.out_file, full);
   }
   if (c.json) {

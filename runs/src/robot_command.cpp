@@ -35,12 +35,7 @@ Json describe(const Robot& robot, const std::string& posture_name, const Data& d
     joints.push_back(joint);
   }
   // Every collision shape in the world frame, with its link, and the self-collision pairs by link.
-  Json collision = Json::array();
-  for (const BodyShape& s : robot.collision.shapes) {
-    Json shape = shape_json(transformed(world_frame(model, data, s.body), s.shape));
-    shape["link"] = s.link;
-    collision.push_back(shape);
-  }
+  const Json collision = world_shapes_json(model, robot.collision, data);
   Json pairs = Json::array();
   for (const auto& [j, k] : robot.collision.self_pairs)
     pairs.push_back({robot.collision.shapes[j].link, robot.collision.shapes[k].link});

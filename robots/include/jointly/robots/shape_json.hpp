@@ -10,6 +10,7 @@
 // +-2 pi; the normal of unit length (within 1e-6). Anything else is an InputError naming the key.
 #pragma once
 
+#include <jointly/core/clearance.hpp>
 #include <jointly/core/collision.hpp>
 #include <jointly/robots/json_input.hpp>
 
@@ -29,5 +30,8 @@ Json shape_json(const Shape& shape);
 constexpr std::size_t kMaxObstacles = 1000;
 std::vector<Shape> read_obstacles(const Json& json, const std::string& where);
 Json obstacles_json(const std::vector<Shape>& obstacles);
+
+// Every shape of the robot in the world frame at the frames of `data`, each with its "link".
+Json world_shapes_json(const Model& model, const CollisionModel& collision, const Data& data);
 
 }  // namespace jointly
