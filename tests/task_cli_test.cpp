@@ -9,6 +9,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
+#include <limits>
+
 namespace jointly {
 namespace {
 
@@ -62,6 +65,33 @@ TEST_F(TaskCli, APointTargetIsOneWaypointAndTheTraceCarriesTheTask) {
     last = cycle["waypoint"];
   }
   EXPECT_EQ(last, 2);
+}
+
+// The shapes recorded at the closest approach are where the smallest clearance was: their
+// distance to the sphere in the way, worked out here from the shapes' JSON, is that clearance.
+TEST_F(TaskCli, AnObstacleEpisodeRecordsTheRobotsShapesAtItsClosestApproach) {
+  const std::string task = R"({"waypoints": [[0.35, -0.2, 0.8]],
+      "obstacles": [{"kind": "sphere", "centre": [0.213, -0.271, 0.743], "radius": 0.05}]})";
+  const std::string out = (dir / "episode.json").string();
+  ASSERT_EQ(run("reach --self-collision off --task " + file("task.json", task) + " --out " + out).status, 0);
+  const nlohmann::json e = nlohmann::json::parse(slurp(out));
+  const nlohmann::json& closest = e["closest_approach"];
+  const double clearance = closest["clearance"];
+  EXPECT_EQ(clearance, e["min_clearance_obstacles"].get<double>());
+  EXPECT_EQ(clearance, e["trace"][closest["cycle"].get<int>()]["clearance_obstacles"].get<double>());
+  const Vec3 centre(0.213, -0.271, 0.743);
+  auto point = [](const nlohmann::json& p) { return Vec3(p[0], p[1], p[2]); };
+  double nearest = std::numeric_limits<double>::infinity();
+  for (const auto& shape : closest["shapes"]) {
+    if (shape["kind"] == "box") continue;  // the soles: far below the sphere
+    const Vec3 a = point(shape["kind"] == "sphere" ? shape["centre"] : shape["a"]);
+    const Vec3 ab = (shape["kind"] == "sphere" ? a : point(shape["b"])) - a;
+    const double t = ab.squaredNorm() > 0 ? std::clamp((centre - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0) : 0.0;
+    nearest = std::min(nearest, (centre - (a + t * ab)).norm() - shape["radius"].get<double>() - 0.05);
+  }
+  EXPECT_NEAR(nearest, clearance, 1e-9);
+  EXPECT_GT(clearance, 0);
+  EXPECT_LT(clearance, 0.06);  // near enough for the avoidance to act
 }
 
 TEST_F(TaskCli, ATaskFileAndATargetAreOneOrTheOther) {
