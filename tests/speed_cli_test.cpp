@@ -5,6 +5,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
+#include <vector>
+
 #include <sstream>
 
 namespace jointly {
@@ -98,7 +101,7 @@ TEST_F(SpeedCli, EvolveForTheSpeedErrorEndToEnd) {
   EXPECT_GT(fitness, 0.0);
   EXPECT_LT(fitness, 0.05);  // reached, and m/s: far below a miss's 1e8
   EXPECT_EQ(alpha["config"]["scenario"]["speed"]["speed"], 0.2);
-  // compare reports the champion's speed error in its JSON and its CSV's last column.
+  // compare reports the champion's speed error in its JSON and in its CSV's speed_error_mps column.
   const std::string scenario = file("s.json", alpha["config"]["scenario"].dump());
   const CliResult compared = run("compare " + (dir / "run" / "alpha.json").string() + " --scenario " + scenario +
                                  " --out " + (dir / "cmp").string());
@@ -109,8 +112,16 @@ TEST_F(SpeedCli, EvolveForTheSpeedErrorEndToEnd) {
   std::string header, row;
   std::getline(csv, header);
   std::getline(csv, row);
-  ASSERT_EQ(header.substr(header.rfind(',') + 1), "speed_error_mps");
-  EXPECT_NEAR(std::stod(row.substr(row.rfind(',') + 1)), fitness, 1e-9 * fitness);
+  auto fields = [](const std::string& line) {
+    std::vector<std::string> out;
+    std::istringstream s(line);
+    for (std::string field; std::getline(s, field, ',');) out.push_back(field);
+    return out;
+  };
+  const std::vector<std::string> names = fields(header), values = fields(row);
+  const auto column = std::find(names.begin(), names.end(), "speed_error_mps");
+  ASSERT_NE(column, names.end()) << header;
+  EXPECT_NEAR(std::stod(values.at(static_cast<std::size_t>(column - names.begin()))), fitness, 1e-9 * fitness);
 }
 
 }  // namespace

@@ -55,6 +55,38 @@ TEST(DesiredSpeed, MinimumJerkCoversThePathAtRestAtBothEnds) {
   EXPECT_EQ(desired_speed(constant_speed(0.1, SpeedProfile::Mode::central), 3.0, length), 0.1);
 }
 
+// The command is the profile until a minimum-jerk schedule ends; after it, a late hand is told
+// to close the rest at to_go / kScheduleCatchUp, at most the schedule's peak speed.
+TEST(CommandedSpeed, AfterAMinimumJerkScheduleALateHandClosesTheRest) {
+  SpeedProfile p;
+  p.shape = SpeedProfile::Shape::minimum_jerk;
+  p.duration = 2.0;
+  const double length = 0.6;
+  EXPECT_EQ(commanded_speed(p, 0.7, length, 0.5), desired_speed(p, 0.7, length));
+  EXPECT_NEAR(commanded_speed(p, 2.5, length, 0.03), 0.03 / kScheduleCatchUp, 1e-15);
+  EXPECT_NEAR(commanded_speed(p, 2.5, length, 0.4), 1.875 * 0.6 / 2.0, 1e-15);  // the peak
+  EXPECT_EQ(commanded_speed(p, 2.5, length, 0.0), 0.0);
+  EXPECT_EQ(commanded_speed(constant_speed(0.1, SpeedProfile::Mode::central), 9.0, length, 0.3), 0.1);
+}
+
+// The floor target's hand path curves well away from the straight line the schedule is laid
+// along, so the hand is late at T; it used to be told to stop there and stalled 0.11 to 0.24 m
+// short. Also a chest-height target, late in distributed mode.
+TEST(CommandedSpeed, ALateHandReachesAfterItsMinimumJerkSchedule) {
+  struct Case { Vec3 target; double duration; SpeedProfile::Mode mode; };
+  for (const Case& c : {Case{{0.25, -0.15, 0.05}, 1.0, SpeedProfile::Mode::central},
+                        Case{{0.25, -0.15, 0.05}, 4.0, SpeedProfile::Mode::central},
+                        Case{{0.3, -0.3, 0.8}, 1.0, SpeedProfile::Mode::distributed}}) {
+    SpeedProfile p;
+    p.shape = SpeedProfile::Shape::minimum_jerk;
+    p.mode = c.mode;
+    p.duration = c.duration;
+    const Episode e = hrp2().reach(speed_task(c.target, p));
+    EXPECT_EQ(e.outcome, Outcome::reached) << c.target.transpose() << " in " << c.duration << " s";
+    EXPECT_GT(e.cycles * kPeriod, c.duration) << "not late: the case tests nothing";
+  }
+}
+
 // How the measured speed of the cycles from `after` s on compares with a constant desired speed
 // v, and the RMS error from kSpeedSettling (each step's measured speed, recorded by the next
 // cycle, against the desired speed it was taken for).

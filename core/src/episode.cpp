@@ -76,7 +76,8 @@ Episode run_episode(const Model& model, const Controller& controller, const Eige
       retarget(model, state.kinematics, task.waypoints[active], state.agents);  // this cycle's step already heads for it
     }
     if (state.speed.active) {
-      state.speed.desired = desired_speed(task.speed, e.cycles * controller.period, speed_path);
+      state.speed.desired = commanded_speed(task.speed, e.cycles * controller.period, speed_path,
+                                            shared.target_distance + beyond[active]);
       adapt_speed(controller, state);
     }
     if (observe) observe(state);

@@ -71,6 +71,12 @@ double desired_speed(const SpeedProfile& profile, double t, double path_length) 
   return 0;
 }
 
+double commanded_speed(const SpeedProfile& profile, double t, double path_length, double to_go) {
+  if (profile.shape != SpeedProfile::Shape::minimum_jerk || t < profile.duration) return desired_speed(profile, t, path_length);
+  const double peak = 1.875 * path_length / profile.duration;
+  return std::min(to_go / kScheduleCatchUp, peak);
+}
+
 SpeedData make_speed_data(const Model& model) {
   const auto n = static_cast<std::size_t>(model.size());
   return {false,

@@ -84,6 +84,8 @@ std::string_view speed_mode_name(SpeedProfile::Mode mode);
 inline constexpr double kMinSpeedGain = 1e-3;
 inline constexpr double kMaxSpeedGain = 1e2;
 inline constexpr double kMaxSpeedGainStep = 2;  // per cycle, either way
+// s: the time constant at which a hand late on a minimum-jerk schedule closes the rest (commanded_speed)
+inline constexpr double kScheduleCatchUp = 0.3;
 
 // The desired hand speed t s into an episode whose hand has `path_length` m to go (the polyline
 // from the start to the target). Constant: `speed`. Minimum jerk (Flash and Hogan): the speed of
@@ -91,6 +93,15 @@ inline constexpr double kMaxSpeedGainStep = 2;  // per cycle, either way
 // L / T (30 tau^2 - 60 tau^3 + 30 tau^4) for 0 <= tau <= 1 and 0 after: at rest at both ends,
 // 1.875 L / T at mid-course, L in all. None: 0.
 double desired_speed(const SpeedProfile& profile, double t, double path_length);
+
+// The speed handed to the agents: the profile's desired speed, and after a minimum-jerk schedule's
+// end, for a hand that is late, min(to_go / kScheduleCatchUp, 1.875 L / T) (`to_go` what it still
+// has to go along the path; the cap is the schedule's own peak speed). The schedule is laid along
+// the straight polyline, which the hand's path rarely is, so a hand often arrives late; with the
+// profile's 0 after T it was commanded to stop short of the target (the floor target stalled
+// 0.24 m short for T = 1 s, 0.11 m for T = 4 s); this closes the rest at a speed that falls with
+// the distance, as the schedule's own end does.
+double commanded_speed(const SpeedProfile& profile, double t, double path_length, double to_go);
 
 // What the speed law reads and writes in a cycle, allocated once (part of CycleState). Every
 // per-agent entry is agent i's own: its update reads nothing else of another agent.
