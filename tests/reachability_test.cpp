@@ -3,20 +3,14 @@
 // controller reaches (the test grid of hrp2_reach_test.cpp) are certified.
 #include <jointly/fitness/reachability.hpp>
 
+#include "support/hrp2_episodes.hpp"
+
 #include <gtest/gtest.h>
 
 namespace jointly {
 namespace {
 
-struct Hrp2 {
-  Robot robot = load_robot("hrp2");
-  Eigen::VectorXd q0 = posture(robot, robot.start_posture);
-};
-
-const Hrp2& hrp2() {
-  static const Hrp2 robot;
-  return robot;
-}
+using testing::hrp2;
 
 Frame left_sole(const Robot& robot, const Eigen::VectorXd& q) {
   Data data = make_data(robot.model);
