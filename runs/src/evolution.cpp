@@ -1,0 +1,254 @@
+#include "evolution.hpp"
+
+#include <jointly/core/error.hpp>
+#include <jointly/evolve/checkpoint.hpp>
+#include <jointly/runs/output.hpp>
+
+#include <iostream>
+#include <sstream>
+
+namespace jointly {
+namespace {
+
+namespace fs = std::filesystem;
+
+using HeldoutCurve = std::map<int, double>;
+
+Json curve_json(const HeldoutCurve& curve) {
+  Json j = Json::array();
+  for (const auto& [generation, fitness] : curve) j.push_back({generation, fitness});
+  return j;
+}
+
+// A checkpoint keeps the held-out curve (its "run" part), so that a resumed run writes the
+// history an uninterrupted one does.
+HeldoutCurve curve_from_json(const Json& run, const std::string& where) {
+  HeldoutCurve curve;
+  if (run.is_null()) return curve;
+  require_object(run, where, {"heldout_curve"});
+  const std::string at = key_path(where, "heldout_curve");
+  const Json& points = array(required(run, "heldout_curve", where), at, "[generation, fitness] pairs");
+  for (std::size_t k = 0; k < points.size(); ++k) {
+    const std::string point = at + "[" + std::to_string(k) + "]";
+    const Json& p = array(points[k], point, "[generation, fitness]");
+    if (p.size() != 2) throw InputError(point + ": expected [generation, fitness], got " + shown(p));
+    curve[static_cast<int>(integer_within(p[0], point + "[0]", 0, kMaxGenerations))] = finite_number(p[1], point + "[1]");
+  }
+  return curve;
+}
+
+// One row per generation; with a held-out judge, its fitness where the curve has one.
+std::string history_csv(const std::vector<GenerationRecord>& history, const HeldoutCurve* curve) {
+  std::ostringstream s;
+  s.precision(17);
+  s << "generation,evaluations,best_fitness,mean_fitness,reached,episodes,time_s,distance_m,energy_J,smoothness,chatter,"
+       "chatter_worst_joint" << (curve ? ",heldout_fitness" : "") << "\n";
+  for (const GenerationRecord& r : history) {
+    const MotionMetrics& m = r.champion.mean;
+    s << r.generation << ',' << r.evaluations << ',' << r.best << ',' << r.mean << ',' << r.champion.reached << ','
+      << r.champion.episodes << ',' << m.time << ',' << m.distance << ',' << m.energy << ',' << m.smoothness << ','
+      << m.chatter << ',' << m.chatter_worst_joint;
+    if (curve) {
+      s << ',';
+      if (const auto it = curve->find(r.generation); it != curve->end()) s << it->second;
+    }
+    s << '\n';
+  }
+  return s.str();
+}
+
+Json evaluation_json(const Evaluation& e) {
+  return {{"fitness", e.fitness}, {"worst", e.worst}, {"episodes", e.episodes}, {"reached", e.reached},
+          {"metrics", metrics_json(e.mean)}, {"largest_metrics", metrics_json(e.largest)},
+          {"fitness_by_kind", fitness_by_kind_json(e)}};
+}
+
+Json alpha_json(const Robot& robot, const RunConfig& c, const GainProblem& problem, const Individual& champion,
+                const std::optional<Evaluation>& heldout) {
+  const Evaluation& e = champion.evaluation;
+  Json j = {{"robot", robot.model.name},
+          {"fitness", {{"name", fitness_name(c.fitness)}, {"value", e.fitness}, {"worst", e.worst},
+                       {"episodes", e.episodes}, {"reached", e.reached}}},
+          {"metrics", metrics_json(e.mean)},
+          {"largest_metrics", metrics_json(e.largest)},
+          {"fitness_by_kind", fitness_by_kind_json(e)},
+          {"seed", c.seed},
+          {"config", result_config(c)},
+          {"gains", gains_json(robot, problem.gains(champion.genes))}};
+  if (heldout) j["heldout"] = evaluation_json(*heldout);
+  return j;
+}
+
+// The champion on the held-out episodes, its episodes evaluated in parallel.
+Evaluation judged(const GainProblem& judge, const Individual& champion, int threads) {
+  std::vector<Individual> one{{champion.genes, {}}};
+  judge.evaluate_all(one, threads);
+  return one.front().evaluation;
+}
+
+std::string islands_csv(const std::vector<IslandReport>& reports) {
+  std::ostringstream s;
+  s.precision(17);
+  s << "island,generation,evaluations,best_fitness,mean_fitness,migrants_in,migrants_out\n";
+  for (std::size_t k = 0; k < reports.size(); ++k) {
+    auto migration = reports[k].migrations.begin();
+    for (const GenerationRecord& r : reports[k].history) {
+      int in = 0, out = 0;
+      if (migration != reports[k].migrations.end() && migration->generation == r.generation) {
+        in = migration->in;
+        out = migration->out;
+        ++migration;
+      }
+      s << k << ',' << r.generation << ',' << r.evaluations << ',' << r.best << ',' << r.mean << ',' << in << ',' << out << '\n';
+    }
+  }
+  return s.str();
+}
+
+// The files of a finished run, written together; on islands by rank 0, for the best island.
+struct RunResult {
+  const Individual& champion;
+  const std::vector<GenerationRecord>& history;
+  std::optional<Evaluation> heldout;  // the champion on the held-out episodes, if any
+  const HeldoutCurve* curve;          // history.csv's heldout_fitness column, if any
+  std::optional<std::size_t> island;
+  std::string islands_csv;
+};
+
+// Writes the result files; the path of alpha.json.
+std::string write_result(const Robot& robot, const RunConfig& c, const GainProblem& problem, const fs::path& dir,
+                         const RunResult& r) {
+  Json alpha = alpha_json(robot, c, problem, r.champion, r.heldout);
+  std::vector<OutputFile> files = {{(dir / "history.csv").string(), history_csv(r.history, r.curve)}};
+  if (r.island) {
+    alpha["island"] = *r.island;
+    files.push_back({(dir / "islands.csv").string(), r.islands_csv});
+  }
+  const std::string alpha_path = (dir / "alpha.json").string();
+  files.push_back({alpha_path, json_output_text(alpha, alpha_path)});  // last: a run with alpha.json is whole
+  write_files_atomically(files);
+  return alpha_path;
+}
+
+}  // namespace
+
+Json result_config(const RunConfig& c) {
+  Json j = c.source;
+  j["seed"] = c.seed;
+  j.erase("threads");
+  j.erase("output");
+  return j;
+}
+
+Evolution::Evolution(const Robot& robot, const RunConfig& config, IslandNetwork* network)
+    : robot_(robot), config_(config), network_(network), dir_(config.output) {
+  const RunConfig& c = config_;
+  GainProblem gain_problem(Evaluator(robot, c.scenario, c.fitness), c.gene_min, c.gene_max, c.seed);
+  if (has_heldout(c.scenario)) judge_.emplace(heldout_evaluator(robot, c.scenario, c.fitness, c.seed), c.gene_min, c.gene_max);
+  const Genes start = gain_problem.genes(robot.default_gains);
+  if (network_) {
+    std::unique_ptr<Island> own = make_island(c, std::move(gain_problem), start, *network_);
+    island_ = own.get();
+    optimizer_ = polished(c, std::move(own));
+  } else {
+    optimizer_ = make_optimizer(c, std::move(gain_problem), start);
+  }
+  checkpoint_ = dir_ / (network_ ? "checkpoint-island-" + std::to_string(network_->rank()) + ".json" : std::string("checkpoint.json"));
+  // One run judges its champion every heldout_every generations (the curve, kept in its
+  // checkpoint); islands judge only the final champion of the best island.
+  judges_curve_ = judge_ && !network_;
+}
+
+// Continues from the checkpoint when asked to and there is one, else starts afresh; on islands
+// every one resumes or none: an island whose checkpoint is refused stops the others before they
+// wait for it at the first migration.
+Evolution::HeldoutCurve Evolution::start_or_resume(bool resume) {
+  std::string refused;
+  HeldoutCurve curve;
+  try {
+    if (resume && has_checkpoint()) {
+      const std::string where = checkpoint_.string();
+      const Json run = restore_checkpoint(*optimizer_, read_json_file(where), where, result_config(config_));
+      curve = curve_from_json(run, key_path(where, "run"));
+    } else {
+      if (resume) std::cerr << "jointly: no checkpoint in " << dir_.string() << ", starting afresh\n";
+      optimizer_->start(config_.threads);
+    }
+  } catch (const InputError& e) {
+    if (!network_) throw;
+    refused = e.what();
+  }
+  if (network_ && !network_->all(refused.empty()))
+    throw InputError(refused.empty() ? "--resume: another island's checkpoint was refused" : refused);
+  return curve;
+}
+
+bool Evolution::has_checkpoint() const {
+  std::error_code ec;
+  return fs::exists(fs::symlink_status(checkpoint_, ec));
+}
+
+void Evolution::save() const {
+  const Json run = judges_curve_ ? Json{{"heldout_curve", curve_json(curve_)}} : Json(nullptr);
+  write_json_atomically(checkpoint_.string(), checkpoint_json(*optimizer_, result_config(config_), run));
+}
+
+void Evolution::judge_champion() {
+  if (!judges_curve_ || optimizer_->history().empty()) return;  // NLopt records nothing before its step
+  const int generation = optimizer_->history().back().generation;
+  if (config_.heldout_every > 0 && generation % config_.heldout_every == 0)
+    curve_[generation] = judged(*judge_, optimizer_->champion(), config_.threads).fitness;
+}
+
+EvolutionEnd Evolution::run(bool resume, int pause_after, const EvolutionProgress& progress) {
+  const RunConfig& c = config_;
+  std::error_code ec;
+  fs::create_directories(dir_, ec);
+  if (ec) throw InputError(c.output + ": cannot create the output directory");
+  check_writable_directory(c.output);  // before the first evaluation, not at the first checkpoint
+
+  const bool leader = !network_ || network_->rank() == 0;
+  curve_ = start_or_resume(resume);
+  if (!resume || curve_.empty()) judge_champion();
+  const long evaluations_at_start = optimizer_->evaluations();
+  if (leader && progress && !optimizer_->history().empty()) progress(optimizer_->history().back(), evaluations_at_start);
+  optimizer_->on_record([&](const GenerationRecord& r) {
+    if (leader && progress) progress(r, evaluations_at_start);
+  });
+  for (int steps = 0; !optimizer_->finished(); ++steps) {
+    if (pause_after > 0 && steps == pause_after) {
+      save();
+      return {true, leader, optimizer_->history().back().generation, {}, {}, std::nullopt};
+    }
+    optimizer_->step(c.threads);
+    judge_champion();
+    const int generation = optimizer_->history().back().generation;
+    if (optimizer_->pausable() && c.checkpoint_every > 0 && generation % c.checkpoint_every == 0) save();
+  }
+  if (optimizer_->pausable()) save();
+  return finish();
+}
+
+EvolutionEnd Evolution::finish() {
+  const GainProblem& problem = *optimizer_->problem().extract<GainProblem>();
+  auto heldout = [&](const Individual& champion) {
+    return judge_ ? std::optional<Evaluation>(judged(*judge_, champion, config_.threads)) : std::nullopt;
+  };
+  const int generation = optimizer_->history().empty() ? 0 : optimizer_->history().back().generation;
+  if (!network_) {
+    const Individual& champion = optimizer_->champion();
+    const std::string alpha = write_result(robot_, config_, problem, dir_,
+                                           {champion, optimizer_->history(), heldout(champion), judges_curve_ ? &curve_ : nullptr,
+                                            std::nullopt, ""});
+    return {false, true, generation, alpha, champion.evaluation, std::nullopt};
+  }
+  const std::vector<IslandReport> reports = gather_reports(*network_, *optimizer_, island_->migrations());
+  if (network_->rank() != 0) return {false, false, generation, {}, {}, std::nullopt};
+  const std::size_t best = best_island(reports);
+  const Individual& champion = reports[best].champion;
+  const std::string alpha = write_result(robot_, config_, problem, dir_,
+                                         {champion, reports[best].history, heldout(champion), nullptr, best, islands_csv(reports)});
+  return {false, true, generation, alpha, champion.evaluation, best};
+}
+
+}  // namespace jointly
