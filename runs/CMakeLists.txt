@@ -4,7 +4,8 @@ jointly_embed(${heldout_cpp} builtin_heldout_scenario=${CMAKE_CURRENT_SOURCE_DIR
 
 add_library(jointly_runs src/cli_common.cpp src/compare_command.cpp src/evolution.cpp src/evolve_command.cpp src/output.cpp
   src/progress.cpp src/reach_command.cpp src/robot_command.cpp src/run_config.cpp ${heldout_cpp})
-target_sources(jointly_runs PRIVATE src/certify_command.cpp src/sample_targets_command.cpp src/tolerance_command.cpp)
+target_sources(jointly_runs PRIVATE src/certify_command.cpp src/sample_targets_command.cpp src/study_command.cpp
+  src/tolerance_command.cpp)
 
 # `jointly view`: the page template and script are compiled in; the pinned three.js is read at run
 # time from the cache that scripts/setup fills (JOINTLY_THREE_DIR in the environment overrides it).

@@ -11,6 +11,7 @@ int main(int argc, char** argv) {
   jointly::add_robot_command(app);
   jointly::add_reach_command(app);
   jointly::add_evolve_command(app);
+  jointly::add_study_command(app);
   jointly::add_compare_command(app);
   jointly::add_certify_command(app);
   jointly::add_tolerance_command(app);

@@ -20,6 +20,8 @@ std::string relative_to(const std::string& dir, const std::string& path) {
   return (std::filesystem::path(dir) / path).lexically_normal().string();
 }
 
+}  // namespace
+
 void read_optimizer(const Json& o, const std::string& where, RunConfig& c) {
   const std::string name_where = key_path(where, "name");
   c.optimizer = text(required(o, "name", where), name_where);
@@ -48,6 +50,8 @@ void read_optimizer(const Json& o, const std::string& where, RunConfig& c) {
   }
   read_integer(o, "polish_evaluations", where, 1, kMaxEvaluations, c.polish_evaluations);
 }
+
+namespace {
 
 void read_migration(const Json& m, const std::string& where, MigrationSettings& migration) {
   require_object(m, where, {"every", "count", "topology"});

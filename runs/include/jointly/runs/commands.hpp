@@ -13,5 +13,6 @@ void add_certify_command(CLI::App& app);
 void add_tolerance_command(CLI::App& app);
 void add_view_command(CLI::App& app);
 void add_sample_targets_command(CLI::App& app);
+void add_study_command(CLI::App& app);
 
 }  // namespace jointly

@@ -77,6 +77,9 @@ struct RunConfig {
 };
 
 RunConfig read_run_config(const std::string& path);
+// An "optimizer" object (the schema above) into `c`: optimizer, ga, nlopt, polish and
+// polish_evaluations; `where` names the object in messages.
+void read_optimizer(const Json& optimizer, const std::string& where, RunConfig& c);
 // Parses a config held in memory; `dir` is where relative paths start.
 RunConfig parse_run_config(const Json& json, const std::string& where, const std::string& dir);
 
