@@ -353,27 +353,29 @@ std::string summary_csv(const Study& study, const Samples& samples, const std::v
   return s.str();
 }
 
-struct GroupPair {
-  std::size_t a, b;
+// The U test of every metric between every two groups, in the groups' order.
+struct GroupTest {
+  std::size_t metric, a, b;
+  MannWhitney test;
 };
 
-std::vector<GroupPair> group_pairs(const Study& study) {
-  std::vector<GroupPair> pairs;
-  for (std::size_t a = 0; a < study.groups.size(); ++a)
-    for (std::size_t b = a + 1; b < study.groups.size(); ++b) pairs.push_back({a, b});
-  return pairs;
+std::vector<GroupTest> group_tests(const Study& study, const Samples& samples, std::size_t metrics) {
+  std::vector<GroupTest> tests;
+  for (std::size_t m = 0; m < metrics; ++m)
+    for (std::size_t a = 0; a < study.groups.size(); ++a)
+      for (std::size_t b = a + 1; b < study.groups.size(); ++b) tests.push_back({m, a, b, mann_whitney(samples[a][m], samples[b][m])});
+  return tests;
 }
 
-std::string mann_whitney_csv(const Study& study, const Samples& samples, const std::vector<Metric>& metrics) {
+std::string mann_whitney_csv(const Study& study, const Samples& samples, const std::vector<Metric>& metrics,
+                             const std::vector<GroupTest>& tests) {
   std::ostringstream s;
   s.precision(17);
   s << "metric,group_a,group_b,runs_a,runs_b,u_a,p,method\n";
-  for (std::size_t m = 0; m < metrics.size(); ++m)
-    for (const auto [a, b] : group_pairs(study)) {
-      const MannWhitney t = mann_whitney(samples[a][m], samples[b][m]);
-      s << metrics[m].name << ',' << study.groups[a] << ',' << study.groups[b] << ',' << samples[a][m].size() << ','
-        << samples[b][m].size() << ',' << t.u << ',' << t.p << ',' << (t.exact ? "exact" : "normal") << '\n';
-    }
+  for (const GroupTest& t : tests)
+    s << metrics[t.metric].name << ',' << study.groups[t.a] << ',' << study.groups[t.b] << ',' << samples[t.a][t.metric].size()
+      << ',' << samples[t.b][t.metric].size() << ',' << t.test.u << ',' << t.test.p << ',' << (t.test.exact ? "exact" : "normal")
+      << '\n';
   return s.str();
 }
 
@@ -383,20 +385,27 @@ std::string significant(double v, const char* format = "%.4g") {
   return buffer;
 }
 
-// Markdown tables, a row per metric: medians with their quartiles, then the tests' p-values.
-// A metric that is 0 in every run is left out (the CSV files keep it).
-void print_tables(const Study& study, const Samples& samples, const std::vector<Metric>& metrics) {
-  auto all_zero = [&](std::size_t m) {
-    for (const auto& group : samples)
-      for (double v : group[m])
-        if (v != 0) return false;
-    return true;
+// A markdown table's header: `first`, then a column per entry of `columns`.
+void print_header(const std::string& first, const std::vector<std::string>& columns) {
+  std::cout << "| " << first << " |";
+  for (const std::string& c : columns) std::cout << ' ' << c << " |";
+  std::cout << "\n|---|";
+  for (std::size_t k = 0; k < columns.size(); ++k) std::cout << "---|";
+  std::cout << '\n';
+}
+
+// Markdown tables, a row per metric: the groups' medians with their quartiles, then the tests'
+// p-values. A metric that is 0 in every run is left out (the CSV files keep it).
+void print_tables(const Study& study, const Samples& samples, const std::vector<Metric>& metrics,
+                  const std::vector<GroupTest>& tests) {
+  auto shown_metric = [&](std::size_t m) {
+    return std::any_of(samples.begin(), samples.end(), [m](const auto& group) {
+      return std::any_of(group[m].begin(), group[m].end(), [](double v) { return v != 0; });
+    });
   };
-  std::cout << "| metric: median (q1–q3) |";
-  for (const std::string& g : study.groups) std::cout << ' ' << g << " |";
-  std::cout << "\n|---|" << [&] { std::string s; for (std::size_t g = 0; g < study.groups.size(); ++g) s += "---|"; return s; }() << "\n";
+  print_header("metric: median (q1–q3)", study.groups);
   for (std::size_t m = 0; m < metrics.size(); ++m) {
-    if (all_zero(m)) continue;
+    if (!shown_metric(m)) continue;
     std::cout << "| " << metrics[m].name << " |";
     for (std::size_t g = 0; g < study.groups.size(); ++g) {
       const Quartiles q = quartiles(samples[g][m]);
@@ -404,18 +413,17 @@ void print_tables(const Study& study, const Samples& samples, const std::vector<
     }
     std::cout << '\n';
   }
-  const std::vector<GroupPair> pairs = group_pairs(study);
-  if (pairs.empty()) return;
-  std::cout << "\n| Mann–Whitney U, two-sided p |";
-  for (const auto [a, b] : pairs) std::cout << ' ' << study.groups[a] << " vs " << study.groups[b] << " |";
-  std::cout << "\n|---|" << [&] { std::string s; for (std::size_t k = 0; k < pairs.size(); ++k) s += "---|"; return s; }() << "\n";
-  for (std::size_t m = 0; m < metrics.size(); ++m) {
-    if (all_zero(m)) continue;
-    std::cout << "| " << metrics[m].name << " |";
-    for (const auto [a, b] : pairs) {
-      const MannWhitney t = mann_whitney(samples[a][m], samples[b][m]);
-      std::cout << ' ' << significant(t.p, "%.2g") << (t.exact ? "" : " (normal)") << " |";
-    }
+  if (tests.empty()) return;
+  std::vector<std::string> pairs;
+  for (const GroupTest& t : tests)
+    if (t.metric == 0) pairs.push_back(study.groups[t.a] + " vs " + study.groups[t.b]);
+  std::cout << '\n';
+  print_header("Mann–Whitney U, two-sided p", pairs);
+  for (std::size_t k = 0; k < tests.size(); k += pairs.size()) {
+    if (!shown_metric(tests[k].metric)) continue;
+    std::cout << "| " << metrics[tests[k].metric].name << " |";
+    for (std::size_t j = k; j < k + pairs.size(); ++j)
+      std::cout << ' ' << significant(tests[j].test.p, "%.2g") << (tests[j].test.exact ? "" : " (normal)") << " |";
     std::cout << '\n';
   }
 }
@@ -472,13 +480,14 @@ void run(StudyCommand cmd) {
   for (const StudyRun& r : study.runs) records.push_back(read_record(r));
   const std::vector<Metric> metrics = study_metrics(study, records.front().heldout.has_value());
   const Samples samples = samples_of(study, records, metrics);
+  const std::vector<GroupTest> tests = group_tests(study, samples, metrics.size());
   const fs::path out = study.output;
   write_files_atomically({{(out / "runs.csv").string(), runs_csv(study, records, metrics)},
                           {(out / "summary.csv").string(), summary_csv(study, samples, metrics)},
-                          {(out / "mann_whitney.csv").string(), mann_whitney_csv(study, samples, metrics)}});
+                          {(out / "mann_whitney.csv").string(), mann_whitney_csv(study, samples, metrics, tests)}});
   std::cout << "study: " << study.runs.size() << " runs, " << study.groups.size() << " groups; wrote "
             << (out / "runs.csv").string() << ", summary.csv and mann_whitney.csv\n\n";
-  print_tables(study, samples, metrics);
+  print_tables(study, samples, metrics, tests);
 }
 
 }  // namespace
