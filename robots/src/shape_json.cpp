@@ -79,6 +79,8 @@ Shape read_shape(const Json& json, const std::string& where, ShapeUse use) {
   if (!json.is_object()) throw InputError(where + ": expected a shape {\"kind\": ...}, got " + shown(json));
   const std::string name = text(required(json, "kind", where), key_path(where, "kind"));
   const auto kind = kind_named(name);
+  if (name == "mesh")  // what a URDF's mesh-only link has: jointly measures primitive shapes only
+    throw InputError(key_path(where, "kind") + ": 'mesh' is not a shape jointly measures; give the link capsules, spheres or boxes");
   if (!kind || (*kind == ShapeKind::half_space && use == ShapeUse::body))
     throw InputError(key_path(where, "kind") + ": unknown shape kind '" + name + "' (sphere, capsule, box" +
                      (use == ShapeUse::obstacle ? ", half_space)" : ")"));
@@ -137,6 +139,16 @@ Json obstacles_json(const std::vector<Shape>& obstacles) {
   Json list = Json::array();
   for (const Shape& s : obstacles) list.push_back(shape_json(s));
   return list;
+}
+
+Json world_shapes_json(const Model& model, const CollisionModel& collision, const Data& data) {
+  Json shapes = Json::array();
+  for (const BodyShape& s : collision.shapes) {
+    Json shape = shape_json(transformed(world_frame(model, data, s.body), s.shape));
+    shape["link"] = s.link;
+    shapes.push_back(shape);
+  }
+  return shapes;
 }
 
 }  // namespace jointly
