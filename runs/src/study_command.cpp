@@ -250,6 +250,7 @@ Evaluation evaluation_of(const Json& counts, const char* value_key, const Json& 
   e.fitness = finite_number(required(counts, value_key, where), key_path(where, value_key));
   e.reached = integer("reached");
   e.episodes = integer("episodes");
+  read_collisions(counts, where, e);
   e.mean = metrics_from_json(metrics, metrics_where);
   return e;
 }
@@ -302,6 +303,7 @@ std::vector<Metric> study_metrics(const Study& study, bool heldout) {
     const std::string prefix = judged ? "heldout_" : "train_";
     auto of = [judged](const RunRecord& r) -> const Evaluation& { return judged ? *r.heldout : r.train; };
     metrics.push_back({prefix + "reached", [of](const RunRecord& r) { return static_cast<double>(of(r).reached); }});
+    metrics.push_back({prefix + "collided", [of](const RunRecord& r) { return static_cast<double>(of(r).collided); }});
     if (one_kind) metrics.push_back({prefix + "fitness", [of](const RunRecord& r) { return of(r).fitness; }});
     for (const auto& [name, member] : motion)
       metrics.push_back({prefix + name, [of, member](const RunRecord& r) { return of(r).mean.*member; }});
