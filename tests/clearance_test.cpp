@@ -72,6 +72,54 @@ TEST_F(Hrp2Clearance, EveryAgentsGradientMatchesFiniteDifferencesOfTheTrueCleara
   EXPECT_GT(nonzero, compared / 4);  // not vacuous
 }
 
+// The cull leaves out only pairs that cannot be within the influence distance: with and without
+// it, the same lambda and gradient bit for bit, and the same smallest clearances wherever they are
+// below the influence distance (beyond it, a lower bound that is not below it).
+TEST_F(Hrp2Clearance, CullChangesNothingWithinTheInfluenceDistance) {
+  const Model& model = robot.model;
+  std::srand(4);
+  int near = 0, far = 0, bounded = 0;
+  auto compare = [&](double with_cull, double exact, double influence, const std::string& what) {
+    if (exact < influence) {
+      EXPECT_EQ(with_cull, exact) << what;
+      ++near;
+    } else {
+      EXPECT_LE(with_cull, exact) << what;
+      EXPECT_GE(with_cull, influence) << what;
+      ++far;
+      bounded += with_cull < exact;
+    }
+  };
+  for (int trial = 0; trial < 200; ++trial) {
+    ClearanceOptions culling;
+    culling.self_collision = trial % 2 == 0;
+    culling.influence = trial % 3 == 0 ? 0.12 : 0.06;
+    ClearanceOptions exact = culling;
+    exact.cull = false;
+    // Random postures, and half-sitting with the arms moved only, where most pairs are far.
+    Eigen::VectorXd q = testing::random_posture(model, rng);
+    if (trial % 4 == 1) {
+      const Eigen::VectorXd random = q;
+      q = posture(robot, robot.start_posture);
+      for (int i = 0; i < model.size(); ++i)
+        if (model.joints[i].name.find("ARM") != std::string::npos) q[i] = random[i];
+    }
+    const Data data = kinematics(q);
+    ClearanceData with = make_clearance_data(model), without = make_clearance_data(model);
+    with.obstacles = without.obstacles = random_obstacles();
+    sense_clearance(model, robot.collision, culling, data, with);
+    sense_clearance(model, robot.collision, exact, data, without);
+    const std::string what = "trial " + std::to_string(trial);
+    EXPECT_EQ(with.priority, without.priority) << what;
+    for (int i = 0; i < model.size(); ++i) EXPECT_EQ(with.gradient[i], without.gradient[i]) << what << " agent " << i;
+    compare(with.min_obstacle, without.min_obstacle, culling.influence, what + " obstacles");
+    if (culling.self_collision) compare(with.min_self, without.min_self, culling.influence, what + " self");
+  }
+  EXPECT_GT(near, 50);  // not vacuous: both sides of the influence distance, and culled pairs
+  EXPECT_GT(far, 50);
+  EXPECT_GT(bounded, 20);
+}
+
 TEST_F(Hrp2Clearance, SelfCollisionGradientsOfCommonAncestorsCancel) {
   // Only self pairs, no obstacle, and no shape on the right foot: the right ankle's joints carry
   // every other body (the tree is rooted at the right foot), so they move the rest rigidly and no

@@ -182,6 +182,42 @@ TEST_P(ShapePairs, OverlapIsNegativeExactlyWhereFclFindsContact) {
   EXPECT_GT(apart, 10) << pair_name(kind);
 }
 
+// The cull's bound (bounding_sphere, distance_bound, certainly_beyond) against FCL's distance: never
+// above it, and a pair said to be beyond a distance is beyond it. Against a half-space there is no
+// bound: never culled.
+TEST_P(ShapePairs, BoundingSpheresBoundTheDistanceFromBelow) {
+  const PairKind kind = GetParam();
+  RandomShapes shapes(99u + static_cast<unsigned>(kind.first) * 7 + static_cast<unsigned>(kind.second));
+  std::srand(2);
+  constexpr double influence = 0.06;
+  int beyond = 0, within = 0;
+  for (int trial = 0; trial < 200; ++trial) {
+    const Shape first = shapes.make(kind.first), second = shapes.make(kind.second);
+    const BoundingSphere a = bounding_sphere(first), b = bounding_sphere(second);
+    const bool culled = certainly_beyond(a, b, influence);
+    if (kind.second == ShapeKind::half_space) {
+      EXPECT_FALSE(culled) << pair_name(kind);
+      continue;
+    }
+    if (fcl_overlap(first, second)) {
+      EXPECT_FALSE(culled) << pair_name(kind) << " trial " << trial;
+      EXPECT_LE(distance_bound(a, b), 0) << pair_name(kind) << " trial " << trial;
+      ++within;
+      continue;
+    }
+    const double exact = fcl_distance(first, second).distance;
+    EXPECT_LE(distance_bound(a, b), exact + kTolerance) << pair_name(kind) << " trial " << trial;
+    if (culled) {
+      EXPECT_GT(exact, influence) << pair_name(kind) << " trial " << trial;
+    }
+    (culled ? beyond : within)++;
+  }
+  if (kind.second != ShapeKind::half_space) {
+    EXPECT_GT(beyond, 10) << pair_name(kind);  // not vacuous, either way
+    EXPECT_GT(within, 10) << pair_name(kind);
+  }
+}
+
 INSTANTIATE_TEST_SUITE_P(
     EveryKind, ShapePairs,
     ::testing::Values(PairKind{ShapeKind::sphere, ShapeKind::sphere}, PairKind{ShapeKind::sphere, ShapeKind::capsule},

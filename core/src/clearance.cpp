@@ -73,6 +73,31 @@ double clearance_priority(const ClearanceOptions& o, double min_clearance) {
   return t * t * (3 - 2 * t);
 }
 
+namespace {
+
+// Lowers `smallest` to the lower bound of a culled pair where that is lower; the square root is
+// taken only then, not for every culled pair.
+void lower_to_bound(double& smallest, const BoundingSphere& first, const BoundingSphere& second) {
+  const double reach = smallest + first.radius + second.radius;
+  if (reach > 0 && (first.centre - second.centre).squaredNorm() < reach * reach)
+    smallest = std::min(smallest, distance_bound(first, second));
+}
+
+// Every shape and obstacle in the world, with its bounding sphere; sized on the first cycle (and
+// when the obstacles change in number), allocation-free after that.
+void place_shapes(const Model& model, const CollisionModel& collision, const Data& data, ClearanceData& c) {
+  c.world_shapes.resize(collision.shapes.size());
+  c.shape_bounds.resize(collision.shapes.size());
+  for (std::size_t k = 0; k < collision.shapes.size(); ++k) {
+    c.world_shapes[k] = transformed(world_frame(model, data, collision.shapes[k].body), collision.shapes[k].shape);
+    c.shape_bounds[k] = bounding_sphere(c.world_shapes[k]);
+  }
+  c.obstacle_bounds.resize(c.obstacles.size());
+  for (std::size_t o = 0; o < c.obstacles.size(); ++o) c.obstacle_bounds[o] = bounding_sphere(c.obstacles[o]);
+}
+
+}  // namespace
+
 void sense_clearance(const Model& model, const CollisionModel& collision, const ClearanceOptions& options,
                      const Data& data, ClearanceData& c) {
   c.min_obstacle = c.min_self = std::numeric_limits<double>::infinity();
@@ -80,16 +105,23 @@ void sense_clearance(const Model& model, const CollisionModel& collision, const 
   c.gradient.setZero();
   const bool self = options.self_collision && !collision.self_pairs.empty();
   if (collision.empty() || (c.obstacles.empty() && !self)) return;
-  c.world_shapes.resize(collision.shapes.size());  // allocates on the first cycle only
-  for (std::size_t k = 0; k < collision.shapes.size(); ++k)
-    c.world_shapes[k] = transformed(world_frame(model, data, collision.shapes[k].body), collision.shapes[k].shape);
+  place_shapes(model, collision, data, c);
   std::fill(c.force.begin(), c.force.end(), Vec3::Zero());
   std::fill(c.moment.begin(), c.moment.end(), Vec3::Zero());
+  // A pair whose bounding spheres are further apart than the influence distance neither repels
+  // nor sets lambda: only its lower bound goes into the smallest clearance (ClearanceData).
+  auto culled = [&options](double& smallest, const BoundingSphere& first, const BoundingSphere& second) {
+    if (!options.cull || !certainly_beyond(first, second, options.influence)) return false;
+    lower_to_bound(smallest, first, second);
+    return true;
+  };
   // Step 1: each body's own repulsions.
   for (std::size_t k = 0; k < collision.shapes.size(); ++k) {
     const BodyShape& own = collision.shapes[k];
-    for (const Shape& obstacle : c.obstacles) {
+    for (std::size_t o = 0; o < c.obstacles.size(); ++o) {
+      const Shape& obstacle = c.obstacles[o];
       if (own.on_floor && obstacle.kind == ShapeKind::half_space) continue;
+      if (culled(c.min_obstacle, c.shape_bounds[k], c.obstacle_bounds[o])) continue;
       const Proximity p = proximity(c.world_shapes[k], obstacle);
       c.min_obstacle = std::min(c.min_obstacle, p.distance);
       if (options.avoid && p.distance < options.influence)
@@ -98,6 +130,7 @@ void sense_clearance(const Model& model, const CollisionModel& collision, const 
   }
   if (self)
     for (const auto& [j, k] : collision.self_pairs) {
+      if (culled(c.min_self, c.shape_bounds[j], c.shape_bounds[k])) continue;
       const Proximity p = proximity(c.world_shapes[j], c.world_shapes[k]);
       c.min_self = std::min(c.min_self, p.distance);
       if (!options.avoid || p.distance >= options.influence) continue;

@@ -229,12 +229,41 @@ Shape half_space(const Vec3& point, const Vec3& outward_normal) {
 }
 
 Shape transformed(const Frame& f, const Shape& s) {
+  // Called for every shape of the robot every cycle: a 3 x 3 product for a capsule would cost
+  // more than the capsule's own transform.
   Shape t = s;
   t.a = f.act(s.a);
-  t.b = f.act(s.b);
-  t.axes = f.rotation * s.axes;
-  t.normal = f.rotation * s.normal;
+  switch (s.kind) {
+    case ShapeKind::sphere: t.b = t.a; break;
+    case ShapeKind::capsule: t.b = f.act(s.b); break;
+    case ShapeKind::box: t.axes = f.rotation * s.axes; break;
+    case ShapeKind::half_space: t.normal = f.rotation * s.normal; break;
+  }
   return t;
+}
+
+BoundingSphere bounding_sphere(const Shape& s) {
+  switch (s.kind) {
+    case ShapeKind::sphere: return {s.a, s.radius};
+    case ShapeKind::capsule: return {(s.a + s.b) / 2, (s.b - s.a).norm() / 2 + s.radius};
+    case ShapeKind::box: return {s.a, s.half_size.norm()};
+    case ShapeKind::half_space: break;
+  }
+  return {s.a, std::numeric_limits<double>::infinity()};
+}
+
+// Distances here are of the order of a metre and exact to about 1e-15 m; the bound is computed
+// from the same world shapes with the same rounding, so this margin keeps a pair whose computed
+// distance could fall within `distance`.
+constexpr double kBoundMargin = 1e-9;
+
+bool certainly_beyond(const BoundingSphere& first, const BoundingSphere& second, double distance) {
+  const double reach = first.radius + second.radius + distance + kBoundMargin;
+  return (first.centre - second.centre).squaredNorm() > reach * reach;
+}
+
+double distance_bound(const BoundingSphere& first, const BoundingSphere& second) {
+  return (first.centre - second.centre).norm() - first.radius - second.radius;
 }
 
 Proximity proximity(const Shape& first, const Shape& second) {

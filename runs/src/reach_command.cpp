@@ -159,6 +159,9 @@ void run(ReachCommand c) {
   Controller controller = stance_controller(robot, q0, gains, failed);
   controller.clearance.self_collision = c.self_collision == "on";
   controller.clearance.avoid = c.avoidance == "on";
+  // One episode, recorded for reading: its clearances exact even beyond the influence distance
+  // (clearance.hpp); the motion is the same with the cull.
+  controller.clearance.cull = false;
   c.episode.record = !c.out_file.empty();
   MetricsRecorder recorder(robot.model, controller.period, task);
   const Episode e = run_episode(robot.model, controller, q0, task, c.episode,

@@ -95,6 +95,8 @@ struct Case {
   Vec3 target;
   std::vector<std::string> locked;
   bool speed_control = false;
+  bool self_collision = false;
+  std::vector<Shape> obstacles = {};
 };
 
 void PrintTo(const Case& c, std::ostream* os) { *os << c.name; }
@@ -130,8 +132,10 @@ TEST_P(CycleAllocations, NoneIn1000Cycles) {
   const Case& c = GetParam();
   const Robot robot = load_robot("hrp2");
   const Eigen::VectorXd& q0 = posture(robot, robot.start_posture);
-  const Controller controller = stance_controller(robot, q0, robot.default_gains, joint_indices(robot, c.locked, "test"));
+  Controller controller = stance_controller(robot, q0, robot.default_gains, joint_indices(robot, c.locked, "test"));
+  controller.clearance.self_collision = c.self_collision;
   CycleState state = make_cycle_state(robot.model, q0);
+  state.clearance.obstacles = c.obstacles;
   state.speed.active = c.speed_control;
   state.speed.mode = SpeedProfile::Mode::distributed;
   state.speed.desired = 0.1;
@@ -141,11 +145,12 @@ TEST_P(CycleAllocations, NoneIn1000Cycles) {
     step(robot.model, controller, state);
   };
   cycle();  // the first sense sizes the holds' error list
-  long vetoed = 0;
+  long vetoed = 0, repelled = 0;
   EXPECT_EQ(allocations_during([&] {
               for (int k = 0; k < 1000; ++k) {
                 cycle();
                 vetoed += state.holds.vetoed;
+                repelled += state.clearance.priority > 0;
               }
             }),
             0);
@@ -154,6 +159,9 @@ TEST_P(CycleAllocations, NoneIn1000Cycles) {
   if (c.name == "floor") {
     EXPECT_GT(vetoed, 100);
   }
+  if (c.self_collision || !c.obstacles.empty()) {
+    EXPECT_GT(repelled, 10);  // the clearance objective acted, not only measured
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(
@@ -161,7 +169,13 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Values(Case{"floor", Vec3(0.25, -0.15, 0.05), {}}, Case{"chest", Vec3(0.3, -0.3, 0.8), {}},
                       Case{"speed", Vec3(0.25, -0.15, 0.05), {}, true},
                       Case{"knee_locked", Vec3(0.25, -0.15, 0.05), {"LLEG_JOINT3"}},
-                      Case{"hip_carrier_locked", Vec3(0.3, -0.3, 0.8), {"RLEG_JOINT2", "LLEG_JOINT0"}}),
+                      Case{"hip_carrier_locked", Vec3(0.3, -0.3, 0.8), {"RLEG_JOINT2", "LLEG_JOINT0"}},
+                      // The hand across the chest, near the body; and past obstacles of every kind.
+                      Case{"self_collision", Vec3(0.13, 0.1, 0.9), {}, false, true},
+                      Case{"obstacles", Vec3(0.25, -0.15, 0.05), {}, false, true,
+                           {sphere({0.3, -0.2, 0.45}, 0.05), capsule({0.35, -0.5, 0.3}, {0.35, 0.1, 0.3}, 0.02),
+                            box({0.3, -0.15, 0.2}, Mat3::Identity(), {0.05, 0.05, 0.02}),
+                            half_space({0.5, 0, 0}, {-1, 0, 0})}}),
     [](const ::testing::TestParamInfo<Case>& info) { return info.param.name; });
 
 }  // namespace

@@ -15,8 +15,13 @@
 //   BM_ClearanceDistances/hrp2, BM_FclDistance/hrp2
 //                           the distance work of one cycle with both (every self pair, every
 //                           shape against the 8 obstacles but the half-space, which FCL cannot
-//                           measure), with proximity() and with FCL's distance() (GJK solver
-//                           GST_INDEP, nearest points asked) on the half-sitting shapes.
+//                           measure) on the half-sitting shapes: ours as the cycle does it (the
+//                           bounding-sphere cull, then proximity() on the pairs that may be within
+//                           the influence distance), FCL's distance() (GJK solver GST_INDEP,
+//                           nearest points asked) on every pair.
+//   BM_ClearanceDistances/hrp2_every_pair, BM_FclDistance/hrp2_culled
+//                           the exact kernels alone on every pair, and FCL behind our cull: the
+//                           like-for-like ratios. The counter `exact` is the pairs measured exactly.
 //   BM_AgentSense/hrp2      sense() alone, on fixed frames: the backward sweep and the gradients.
 //   BM_AgentForward/hrp2    forward_kinematics() alone: the agents' forward sweep.
 //   BM_KdlTreeFkCom/hrp2    KDL on the KDL tree of the same URDF (tests/support KdlFlatTree):
@@ -158,33 +163,58 @@ void BM_AgentCycleHrp2Obstacles(benchmark::State& state) {
 }
 BENCHMARK(BM_AgentCycleHrp2Obstacles)->Name("BM_AgentCycle/hrp2_obstacles_8");
 
-// The pairs of one cycle's distance work: every self pair, every shape against every obstacle but
-// the half-space; world shapes at half-sitting.
-std::vector<std::array<Shape, 2>> hrp2_distance_pairs() {
+// The shapes and pairs of one cycle's distance work: every self pair, every shape against every
+// obstacle but the half-space (which FCL cannot measure); world shapes at half-sitting.
+struct DistanceWork {
+  std::vector<Shape> shapes;  // the robot's, then the obstacles
+  std::vector<std::array<int, 2>> pairs;
+};
+
+DistanceWork hrp2_distance_work() {
   const Robot& robot = hrp2();
   Data data = make_data(robot.model);
   set_configuration(robot.model, data, posture(robot, robot.start_posture));
   forward_kinematics(robot.model, data);
-  std::vector<Shape> world;
-  for (const BodyShape& s : robot.collision.shapes) world.push_back(transformed(world_frame(robot.model, data, s.body), s.shape));
-  std::vector<std::array<Shape, 2>> pairs;
-  for (const auto& [j, k] : robot.collision.self_pairs) pairs.push_back({world[j], world[k]});
-  for (const Shape& s : world)
-    for (const Shape& o : eight_obstacles())
-      if (o.kind != ShapeKind::half_space) pairs.push_back({s, o});
-  return pairs;
+  DistanceWork w;
+  for (const BodyShape& s : robot.collision.shapes) w.shapes.push_back(transformed(world_frame(robot.model, data, s.body), s.shape));
+  const int robot_shapes = static_cast<int>(w.shapes.size());
+  w.pairs = robot.collision.self_pairs;
+  for (const Shape& o : eight_obstacles())
+    if (o.kind != ShapeKind::half_space) {
+      w.shapes.push_back(o);
+      for (int k = 0; k < robot_shapes; ++k) w.pairs.push_back({k, static_cast<int>(w.shapes.size()) - 1});
+    }
+  return w;
 }
 
-void BM_ClearanceDistances(benchmark::State& state) {
-  const std::vector<std::array<Shape, 2>> pairs = hrp2_distance_pairs();
+// Every pair's distance with `distance(j, k)`; with `cull`, as the cycle does (clearance.cpp): the
+// bounding spheres of every shape, and only the pairs that may be within the influence distance.
+template <class Distance>
+void run_distances(benchmark::State& state, const DistanceWork& w, bool cull, Distance distance) {
+  const double influence = ClearanceOptions{}.influence;
+  std::vector<BoundingSphere> bounds(w.shapes.size());
+  long measured = 0;
   for (auto _ : state) {
+    if (cull)
+      for (std::size_t k = 0; k < w.shapes.size(); ++k) bounds[k] = bounding_sphere(w.shapes[k]);
     double smallest = 1e9;
-    for (const auto& [a, b] : pairs) smallest = std::min(smallest, proximity(a, b).distance);
+    for (const auto& [j, k] : w.pairs) {
+      if (cull && certainly_beyond(bounds[j], bounds[k], influence)) continue;
+      smallest = std::min(smallest, distance(j, k));
+      ++measured;
+    }
     benchmark::DoNotOptimize(smallest);
   }
-  state.counters["pairs"] = static_cast<double>(pairs.size());
+  state.counters["pairs"] = static_cast<double>(w.pairs.size());
+  state.counters["exact"] = static_cast<double>(measured) / static_cast<double>(state.iterations());
 }
-BENCHMARK(BM_ClearanceDistances)->Name("BM_ClearanceDistances/hrp2");
+
+void BM_ClearanceDistances(benchmark::State& state, bool cull) {
+  const DistanceWork w = hrp2_distance_work();
+  run_distances(state, w, cull, [&w](int j, int k) { return proximity(w.shapes[j], w.shapes[k]).distance; });
+}
+BENCHMARK_CAPTURE(BM_ClearanceDistances, culled, true)->Name("BM_ClearanceDistances/hrp2");
+BENCHMARK_CAPTURE(BM_ClearanceDistances, every_pair, false)->Name("BM_ClearanceDistances/hrp2_every_pair");
 
 struct FclObject {
   std::shared_ptr<fcl::CollisionGeometryd> geometry;
@@ -208,23 +238,22 @@ FclObject fcl_object(const Shape& s) {
   return f;
 }
 
-void BM_FclDistance(benchmark::State& state) {
-  std::vector<std::array<FclObject, 2>> pairs;
-  for (const auto& [a, b] : hrp2_distance_pairs()) pairs.push_back({fcl_object(a), fcl_object(b)});
+// FCL's distance() (GJK solver GST_INDEP, nearest points asked) on the same pairs; with `cull`,
+// behind the same bounding-sphere cull as ours, for a side-by-side of the exact work alone.
+void BM_FclDistance(benchmark::State& state, bool cull) {
+  const DistanceWork w = hrp2_distance_work();
+  std::vector<FclObject> objects;
+  for (const Shape& s : w.shapes) objects.push_back(fcl_object(s));
   fcl::DistanceRequestd request(true);
   request.gjk_solver_type = fcl::GST_INDEP;
-  for (auto _ : state) {
-    double smallest = 1e9;
-    for (const auto& [a, b] : pairs) {
-      fcl::DistanceResultd result;
-      fcl::distance(a.geometry.get(), a.pose, b.geometry.get(), b.pose, request, result);
-      smallest = std::min(smallest, result.min_distance);
-    }
-    benchmark::DoNotOptimize(smallest);
-  }
-  state.counters["pairs"] = static_cast<double>(pairs.size());
+  run_distances(state, w, cull, [&objects, &request](int j, int k) {
+    fcl::DistanceResultd result;
+    fcl::distance(objects[j].geometry.get(), objects[j].pose, objects[k].geometry.get(), objects[k].pose, request, result);
+    return result.min_distance;
+  });
 }
-BENCHMARK(BM_FclDistance)->Name("BM_FclDistance/hrp2");
+BENCHMARK_CAPTURE(BM_FclDistance, every_pair, false)->Name("BM_FclDistance/hrp2");
+BENCHMARK_CAPTURE(BM_FclDistance, culled, true)->Name("BM_FclDistance/hrp2_culled");
 
 void BM_AgentCycleHrp2Speed(benchmark::State& state, SpeedProfile::Mode mode) {
   const Robot& robot = hrp2();

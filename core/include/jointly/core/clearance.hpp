@@ -70,16 +70,26 @@ struct ClearanceOptions {
   double influence = 0.06;  // m: a pair nearer than this repels
   double safe = 0.015;      // m: below it the clearance takes the whole of the target's share
   double gain = 2.0;        // alpha_clearance, the same for every agent (rad / m^2)
+  // true: a pair whose bounding spheres are certainly further apart than `influence` is not
+  // measured exactly (see ClearanceData for what its smallest clearance then records). false:
+  // every pair exactly, every cycle. Either way the same lambda and gradient, bit for bit.
+  bool cull = true;
 };
 
 // Everything the clearance objective writes in a cycle, sized once (make_clearance_data).
 struct ClearanceData {
   std::vector<Shape> obstacles;     // world frame; set for an episode
   std::vector<Shape> world_shapes;  // the robot's shapes in the world, this cycle
+  std::vector<BoundingSphere> shape_bounds, obstacle_bounds;  // theirs and the obstacles', this cycle
   std::vector<Vec3> force, moment;  // per body: its subtree's Sum f and Sum p x f (world)
   Eigen::VectorXd gradient;         // dE/dq_i
-  double min_obstacle = std::numeric_limits<double>::infinity();  // m, smallest clearance to an obstacle
-  double min_self = std::numeric_limits<double>::infinity();      // m, between the robot's own bodies
+  // The smallest clearances, m: to an obstacle, and between the robot's own bodies. Exact whenever
+  // below the influence distance (every pair that can be that near is measured exactly). With the
+  // cull, a value at or beyond the influence distance is a lower bound of the true one, and not
+  // below the influence distance: a culled pair counts with its bounding spheres' bound. With
+  // `cull` off, exact everywhere. Infinite when nothing was measured.
+  double min_obstacle = std::numeric_limits<double>::infinity();
+  double min_self = std::numeric_limits<double>::infinity();
   double priority = 0;              // lambda
 };
 

@@ -41,8 +41,26 @@ Shape capsule(const Vec3& a, const Vec3& b, double radius);
 Shape box(const Vec3& centre, const Mat3& axes, const Vec3& half_size);
 Shape half_space(const Vec3& point, const Vec3& outward_normal);
 
-// The shape s (given in the child coordinates of f) in f's parent coordinates.
+// The shape s (given in the child coordinates of f) in f's parent coordinates. Only the fields its
+// kind uses are moved (a box's axes, a capsule's second end, a half-space's normal); the others
+// keep their values from s.
 Shape transformed(const Frame& f, const Shape& s);
+
+// A sphere enclosing a shape, for a cheap lower bound of a distance: two shapes are at least
+// |c1 - c2| - r1 - r2 apart. A half-space has none (infinite radius).
+struct BoundingSphere {
+  Vec3 centre = Vec3::Zero();
+  double radius = 0;
+};
+BoundingSphere bounding_sphere(const Shape& s);
+
+// True when the shapes the two spheres enclose are certainly further apart than `distance`
+// (their lower bound exceeds it by more than rounding could account for: 1e-9 m), so that their
+// exact distance need not be computed. One comparison of squares, no square root.
+bool certainly_beyond(const BoundingSphere& first, const BoundingSphere& second, double distance);
+
+// The lower bound |c1 - c2| - r1 - r2 of the distance between the shapes the spheres enclose.
+double distance_bound(const BoundingSphere& first, const BoundingSphere& second);
 
 // How two shapes stand to each other. `distance` is their clearance when they are apart; it is
 // negative when they overlap: the exact penetration depth for spheres, capsules and half-spaces
