@@ -33,10 +33,12 @@ Proximity segment_segment(const Vec3& p1, const Vec3& q1, const Vec3& p2, const 
   return between_points(p1 + st.s * (q1 - p1), p2 + st.t * (q2 - p2));
 }
 
+// p in the box's own coordinates (centre at 0, edges along the axes).
+Vec3 in_box_frame(const Shape& box, const Vec3& p) { return box.axes.transpose() * (p - box.a); }
+
 // A point against a box, signed: inside, minus the distance to the nearest face, the witness on
-// that face and the normal out through it.
-Proximity point_box(const Vec3& p, const Shape& box) {
-  const Vec3 local = box.axes.transpose() * (p - box.a);
+// that face and the normal out through it. `local` is p in the box's coordinates.
+Proximity point_box(const Vec3& p, const Vec3& local, const Shape& box) {
   const Vec3 clamped = local.cwiseMax(-box.half_size).cwiseMin(box.half_size);
   if (clamped != local) return between_points(p, box.a + box.axes * clamped);
   int face = 0;
@@ -47,6 +49,8 @@ Proximity point_box(const Vec3& p, const Shape& box) {
   on_face[face] = side * box.half_size[face];
   return {-depth[face], p, box.a + box.axes * on_face, side * box.axes.col(face)};
 }
+
+Proximity point_box(const Vec3& p, const Shape& box) { return point_box(p, in_box_frame(box, p), box); }
 
 Vec3 box_corner(const Shape& box, int k) {
   const Vec3 sign((k & 1) ? 1.0 : -1.0, (k & 2) ? 1.0 : -1.0, (k & 4) ? 1.0 : -1.0);
@@ -61,9 +65,13 @@ void for_each_edge(const Shape& box, Visit visit) {
       if (!(k & (1 << axis))) visit(box_corner(box, k), box_corner(box, k | (1 << axis)));
 }
 
-// Where the segment [p, q] enters the box, if it meets it (slab test in the box frame).
-bool segment_meets_box(const Vec3& p, const Vec3& q, const Shape& box, Vec3& entry, Vec3& entry_normal) {
-  const Vec3 lp = box.axes.transpose() * (p - box.a), lq = box.axes.transpose() * (q - box.a);
+// Where the segment [p, q] enters the box, if it meets it (slab test in the box frame, where the
+// segment is [lp, lq]).
+bool segment_meets_box(const Vec3& p, const Vec3& q, const Vec3& lp, const Vec3& lq, const Shape& box, Vec3& entry,
+                       Vec3& entry_normal) {
+  // Most segments are off to one side of the box: no divisions for them.
+  if ((lp.cwiseMin(lq).array() > box.half_size.array()).any() || (lp.cwiseMax(lq).array() < -box.half_size.array()).any())
+    return false;
   const Vec3 d = lq - lp;
   double t_in = 0, t_out = 1;
   int face = 0;
@@ -86,20 +94,55 @@ bool segment_meets_box(const Vec3& p, const Vec3& q, const Shape& box, Vec3& ent
   return true;
 }
 
+// How far x is from the interval [low, high] (0 inside it).
+double gap_to(double x, double low, double high) { return std::max({0.0, low - x, x - high}); }
+
+// Lowers `best` to the closest pair of the segment [lp, lq] and the box's 12 edges, all in the
+// box's coordinates, where the edges lie along the axes; true if it did. An edge whose bounding box
+// is at least `best` away from the segment's is not measured: two sets are at least as far apart
+// as their bounding boxes.
+bool nearer_edge(const Vec3& lp, const Vec3& lq, const Vec3& half, Proximity& best) {
+  const Vec3 low = lp.cwiseMin(lq), high = lp.cwiseMax(lq);
+  bool improved = false;
+  for (int axis = 0; axis < 3; ++axis) {
+    const int i = (axis + 1) % 3, j = (axis + 2) % 3;
+    const double along = gap_to(0.0, low[axis] - half[axis], high[axis] + half[axis]);
+    for (const double si : {-1.0, 1.0})
+      for (const double sj : {-1.0, 1.0}) {
+        const double gi = gap_to(si * half[i], low[i], high[i]), gj = gap_to(sj * half[j], low[j], high[j]);
+        if (along * along + gi * gi + gj * gj >= best.distance * best.distance) continue;
+        Vec3 e0, e1;
+        e0[axis] = -half[axis];
+        e1[axis] = half[axis];
+        e0[i] = e1[i] = si * half[i];
+        e0[j] = e1[j] = sj * half[j];
+        const Proximity at_edge = segment_segment(lp, lq, e0, e1);
+        if (at_edge.distance < best.distance) {
+          best = at_edge;
+          improved = true;
+        }
+      }
+  }
+  return improved;
+}
+
 // A segment (or a point) against a box. Apart: the closest pair is an end against the box or the
 // segment against one of the box's edges (a segment parallel to a face is as close at an end or
-// at an edge). Overlapping: the deeper end, or 0 where the segment crosses the box.
+// at an edge). Overlapping: the deeper end, or 0 where the segment crosses the box. The edges are
+// measured in the box's coordinates, where they need no transform.
 Proximity segment_box(const Vec3& p, const Vec3& q, const Shape& box) {
-  Proximity best = point_box(p, box);
-  const Proximity at_q = point_box(q, box);
+  const Vec3 lp = in_box_frame(box, p), lq = in_box_frame(box, q);
+  Proximity best = point_box(p, lp, box);
+  const Proximity at_q = point_box(q, lq, box);
   if (at_q.distance < best.distance) best = at_q;
   if (best.distance <= 0) return best;
   Vec3 entry, entry_normal;
-  if (segment_meets_box(p, q, box, entry, entry_normal)) return {0.0, entry, entry, entry_normal};
-  for_each_edge(box, [&](const Vec3& e0, const Vec3& e1) {
-    const Proximity at_edge = segment_segment(p, q, e0, e1);
-    if (at_edge.distance < best.distance) best = at_edge;
-  });
+  if (segment_meets_box(p, q, lp, lq, box, entry, entry_normal)) return {0.0, entry, entry, entry_normal};
+  if (nearer_edge(lp, lq, box.half_size, best)) {
+    best.on_first = box.a + box.axes * best.on_first;
+    best.on_second = box.a + box.axes * best.on_second;
+    best.normal = box.axes * best.normal;
+  }
   return best;
 }
 
