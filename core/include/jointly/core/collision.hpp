@@ -10,8 +10,11 @@
 // segment and a point) less the radii, a handful of dot products; a half-space only needs the
 // shape's lowest point along its normal; a point or segment against a box needs the box's face
 // and edge features, a fixed, small amount of work. Each is exact to rounding and takes the same
-// time every cycle, where GJK iterates to a tolerance. Box-box is the costly pair (16 vertex-box
-// and 144 edge-edge tests); robots here do not carry boxes in their hot pairs.
+// time every cycle, where GJK iterates to a tolerance. A segment against a box works in the box's
+// coordinates and measures only the edges whose bounding boxes are nearer than its ends already
+// are. Box-box is the costly pair (16 vertex-box and 144 edge-edge tests); robots here do not
+// carry boxes in their hot pairs. The controller skips most pairs altogether with a bounding-sphere
+// lower bound (certainly_beyond, clearance.hpp).
 #pragma once
 
 #include <jointly/core/frame.hpp>
