@@ -7,8 +7,8 @@
 //     f = (d_influence - d) n at its witness point p, where d is the clearance and n the direction
 //     that increases it (a pair's two bodies get f and -f at their own witness points). A pair
 //     whose bounding spheres (collision.hpp) are further apart than d_influence cannot repel and
-//     is not measured exactly (the cull): on HRP-2 that leaves a handful of its 92 self pairs to
-//     measure in a typical cycle. The pairs are visited in the same order either way, so the sums
+//     is not measured exactly (the cull): on the benchmark's reach to the floor, 4 of HRP-2's 92
+//     self pairs a cycle are left to measure. The pairs are visited in the same order either way, so the sums
 //     below are the same bit for bit with and without it;
 //  2. the backward sweep hands each parent, besides mass and first moment (agents.hpp), the
 //     subtree's total force and moment about the world origin, Sum f and Sum p x f, in world
