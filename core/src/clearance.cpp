@@ -138,8 +138,11 @@ void sense_clearance(const Model& model, const CollisionModel& collision, const 
       repel(c, collision.shapes[j].body, p.on_first, f);
       repel(c, collision.shapes[k].body, p.on_second, -f);
     }
-  if (!options.avoid) return;
-  c.priority = clearance_priority(options, std::min(c.min_obstacle, c.min_self));
+  // Nothing within the influence distance: nothing repelled, and lambda and the gradient stay 0
+  // without the sweeps (most cycles).
+  const double nearest = std::min(c.min_obstacle, c.min_self);
+  if (!options.avoid || nearest >= options.influence) return;
+  c.priority = clearance_priority(options, nearest);
   // Step 2: children after their parent, so walking backwards hands every message over complete.
   for (int i = model.size() - 1; i >= 0; --i) {
     const int parent = model.joints[i].parent;
