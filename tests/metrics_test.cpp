@@ -1,5 +1,7 @@
 // The motion metrics on a hand-computed case: a single pendulum turned at constant speed.
 #include "support/hinge_model.hpp"
+#include "support/hrp2_episodes.hpp"
+#include "support/random_posture.hpp"
 
 #include <jointly/core/controller.hpp>
 #include <jointly/fitness/fitness.hpp>
@@ -8,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
 
 namespace jointly {
 namespace {
@@ -167,6 +170,45 @@ TEST(Fitness, AMissAlwaysScoresWorseThanAnyReach) {
   EpisodeResult farther = missed;
   farther.final_distance = 0.2;
   EXPECT_LT(episode_score(closer, FitnessKind::energy), episode_score(farther, FitnessKind::energy));
+}
+
+}  // namespace
+}  // namespace jointly
+
+namespace jointly {
+namespace {
+
+// The gravity torques read the moment derivatives that sense() kept from the agents' gradients.
+// Checked against the derivative of the potential energy M g z_COM by central differences, and,
+// bit for bit, against moment_derivative() computed afresh for every joint (what gravity_torques
+// did before it reused the gradients' values).
+TEST(Metrics, GravityTorquesAreThePotentialEnergysDerivativeFromTheGradientsOwnSweep) {
+  const auto& h = testing::hrp2();
+  const Model& model = h.robot.model;
+  const Controller c = stance_controller(h.robot, h.q0, h.robot.default_gains);
+  std::mt19937 rng(7);
+  for (int trial = 0; trial < 5; ++trial) {
+    const Eigen::VectorXd q = testing::random_posture(model, rng);
+    CycleState s = make_cycle_state(model, q);
+    sense(model, c, Vec3(0.3, -0.2, 0.6), s);
+    Eigen::VectorXd torque(model.size());
+    gravity_torques(model, s, torque);
+    const double mass = s.agents.shared.total_mass;
+    auto potential = [&](const Eigen::VectorXd& at) {
+      Data d = make_data(model);
+      set_configuration(model, d, at);
+      forward_kinematics(model, d);
+      return mass * kGravity * center_of_mass(model, d).z();
+    };
+    constexpr double kStep = 1e-6;
+    for (int i = 0; i < model.size(); ++i) {
+      EXPECT_EQ(torque[i], kGravity * moment_derivative(model, s.kinematics, s.agents, i).z()) << model.joints[i].name;
+      Eigen::VectorXd plus = q, minus = q;
+      plus[i] += kStep;
+      minus[i] -= kStep;
+      EXPECT_NEAR(torque[i], (potential(plus) - potential(minus)) / (2 * kStep), 1e-6) << model.joints[i].name;
+    }
+  }
 }
 
 }  // namespace

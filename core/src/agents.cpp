@@ -33,6 +33,7 @@ AgentData make_agent_data(const Model& model) {
   AgentData a;
   a.subtree.resize(n);
   a.hand_derivative.assign(n, Vec3::Zero());
+  a.moment_derivatives.assign(n, Vec3::Zero());
   a.grad_target = Eigen::VectorXd::Zero(n);
   a.grad_com = Eigen::VectorXd::Zero(n);
   a.step = Eigen::VectorXd::Zero(n);
@@ -97,6 +98,7 @@ void agent_gradients(const Model& model, const Data& data, AgentData& agents) {
                                       : Vec3(r * joint.axis);
     const Vec3 d_moment = moment_derivative(model, data, agents, i);
     agents.hand_derivative[i] = d_hand;
+    agents.moment_derivatives[i] = d_moment;
     agents.grad_target[i] = toward_target.dot(d_hand);
     agents.grad_com[i] = toward_centre.dot(d_moment.head<2>());
   }

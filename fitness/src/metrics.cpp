@@ -8,7 +8,7 @@ namespace jointly {
 
 void gravity_torques(const Model& model, const CycleState& state, Eigen::VectorXd& torque) {
   for (int i = 0; i < model.size(); ++i)
-    torque[i] = kGravity * moment_derivative(model, state.kinematics, state.agents, i).z();
+    torque[i] = kGravity * state.agents.moment_derivatives[i].z();
 }
 
 double positive_work_to_change_velocity(double mass, const Vec3& v1, const Vec3& v2) {
@@ -43,20 +43,18 @@ void PathDeviation::observe(const Vec3& hand) {
 }
 
 MetricsRecorder::MetricsRecorder(const Model& model, double period, const Task& task)
-    : model_(model), period_(period), torque_(Eigen::VectorXd::Zero(model.size())),
+    : model_(model), period_(period), period_cubed_(std::pow(period, 3)),
+      previous_torque_(Eigen::VectorXd::Zero(model.size())), torque_(Eigen::VectorXd::Zero(model.size())),
       previous_coms_(model.size()), previous_velocities_(model.size(), Vec3::Zero()), deviation_(task.waypoints),
       last_significant_step_(Eigen::VectorXd::Zero(model.size())), reversals_(Eigen::VectorXd::Zero(model.size())) {}
 
 void MetricsRecorder::count_reversals(const Eigen::VectorXd& q) {
-  if (model_.size() == 0) return;
   for (int i = 0; i < model_.size(); ++i) {
     const double dq = q[i] - previous_q_[i];
     if (std::abs(dq) <= kChatterStep) continue;
     if (dq * last_significant_step_[i] < 0) ++reversals_[i];
     last_significant_step_[i] = dq;
   }
-  metrics_.chatter = reversals_.mean() / metrics_.time;
-  metrics_.chatter_worst_joint = reversals_.maxCoeff() / metrics_.time;
 }
 
 void MetricsRecorder::observe(const CycleState& state) {
@@ -81,16 +79,27 @@ void MetricsRecorder::observe(const CycleState& state) {
     count_reversals(d.q);
   }
   if (cycles_seen_ >= 3) {
-    const Vec3 jerk = (hands_[0] - 3 * hands_[1] + 3 * hands_[2] - hands_[3]) / std::pow(period_, 3);
+    const Vec3 jerk = (hands_[0] - 3 * hands_[1] + 3 * hands_[2] - hands_[3]) / period_cubed_;
     metrics_.smoothness += jerk.squaredNorm() * period_;
   }
   deviation_.observe(hands_[0]);
-  metrics_.max_path_deviation = deviation_.max();
-  metrics_.mean_path_deviation = deviation_.mean();
   observe_speed(state);
   previous_q_ = d.q;
-  previous_torque_ = torque_;
+  previous_torque_.swap(torque_);  // gravity_torques() overwrites all of torque_ next cycle
   ++cycles_seen_;
+}
+
+MotionMetrics MetricsRecorder::metrics() const {
+  // The ratios of what observe() sums, taken once when read instead of in every cycle.
+  MotionMetrics m = metrics_;
+  m.max_path_deviation = deviation_.max();
+  m.mean_path_deviation = deviation_.mean();
+  if (model_.size() > 0 && cycles_seen_ > 1) {  // then count_reversals() ran and m.time > 0
+    m.chatter = reversals_.mean() / m.time;
+    m.chatter_worst_joint = reversals_.maxCoeff() / m.time;
+  }
+  if (speed_samples_ > 0) m.speed_error = std::sqrt(speed_error_squares_ / speed_samples_);
+  return m;
 }
 
 void MetricsRecorder::observe_speed(const CycleState& state) {
@@ -100,7 +109,6 @@ void MetricsRecorder::observe_speed(const CycleState& state) {
     const double error = state.agents.shared.hand_velocity.norm() - previous_desired_speed_;
     speed_error_squares_ += error * error;
     ++speed_samples_;
-    metrics_.speed_error = std::sqrt(speed_error_squares_ / speed_samples_);
   }
   previous_desired_speed_ = state.speed.desired;
 }

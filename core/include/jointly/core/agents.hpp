@@ -55,6 +55,7 @@ struct AgentData {
   SharedState shared;
   bool shared_before = false;    // `shared` holds a previous cycle's values (the root's memory)
   std::vector<Vec3> hand_derivative;  // dP_hand / dq_i (eq. 3, world frame), 0 off the hand's path
+  std::vector<Vec3> moment_derivatives;  // moment_derivative(i) of every agent, kept for the gravity torques
   Eigen::VectorXd grad_target;   // d eps_target / d q_i
   Eigen::VectorXd grad_com;      // d eps_COM / d q_i
   Eigen::VectorXd step;          // Delta q_i of this cycle
@@ -76,6 +77,7 @@ void share(const Model& model, const SupportPolygon& support, const Vec3& target
 void retarget(const Model& model, const Data& data, const Vec3& target, AgentData& agents);
 
 // Step 4, gradient part: eq. 2 and 3 for both objectives, each agent on its own.
+// Keeps each agent's moment_derivative() in agents.moment_derivatives.
 void agent_gradients(const Model& model, const Data& data, AgentData& agents);
 
 // The three steps above, on frames that are current: gradients of both objectives for every agent.

@@ -74,15 +74,16 @@ class MetricsRecorder {
  public:
   MetricsRecorder(const Model& model, double period, const Task& task);
   void observe(const CycleState& state);
-  const MotionMetrics& metrics() const { return metrics_; }
+  MotionMetrics metrics() const;  // of the states observed so far
 
  private:
-  void count_reversals(const Eigen::VectorXd& q);  // needs metrics_.time > 0, previous_q_
+  void count_reversals(const Eigen::VectorXd& q);  // needs previous_q_
 
   const Model& model_;
   double period_;
+  double period_cubed_;  // for the jerk, once rather than every cycle
   int cycles_seen_ = 0;
-  MotionMetrics metrics_;
+  MotionMetrics metrics_;  // the sums; metrics() adds the ratios
   Eigen::VectorXd previous_q_, previous_torque_, torque_;
   std::vector<Vec3> previous_coms_, previous_velocities_;
   PathDeviation deviation_;
@@ -100,7 +101,8 @@ class MetricsRecorder {
 double positive_work_to_change_velocity(double mass, const Vec3& v1, const Vec3& v2);
 
 // Gravity torque at every joint: the derivative of the potential energy M g z_COM, from what each
-// agent knows of its subtree.
+// agent knows of its subtree: the moment derivatives its gradients computed in this cycle's
+// sense() (agent_gradients), not computed a second time.
 void gravity_torques(const Model& model, const CycleState& state, Eigen::VectorXd& torque);
 
 }  // namespace jointly
