@@ -31,7 +31,7 @@ set_tests_properties(viewer_in_chromium PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 1
 # The control cycle's heap allocations, counted by a malloc of the test's own: a program apart,
 # so that nothing else runs on that allocator (tests/allocations/cycle_allocations_test.cpp).
 add_executable(jointly_allocation_tests allocations/cycle_allocations_test.cpp)
-target_link_libraries(jointly_allocation_tests PRIVATE jointly_robots GTest::gtest_main)
+target_link_libraries(jointly_allocation_tests PRIVATE jointly_robots jointly_fitness GTest::gtest_main)
 gtest_discover_tests(jointly_allocation_tests DISCOVERY_TIMEOUT 60)
 
 # The island model on two MPI ranks of this machine (tests/mpi/): mpirun oversubscribes the two

@@ -1,11 +1,12 @@
 // The control cycle allocates nothing on the heap: 1000 cycles of HRP-2's controller, towards the
 // floor and towards chest height, under speed control, and with a locked joint in either leg (the
-// held leg's general closure and its fallbacks), counted by a malloc that counts and hands the
+// held leg's general closure and its fallbacks), with the motion metrics recorded as an evaluation does, counted by a malloc that counts and hands the
 // work to glibc's own allocator. Eigen's dynamic matrices take their memory from malloc and
 // operator new takes its from malloc too, so this sees both. A program of its own, so that nothing
 // else runs on the counting allocator. AddressSanitizer replaces malloc itself: under it the
 // counter is not installed and the tests skip.
 #include <jointly/core/controller.hpp>
+#include <jointly/fitness/metrics.hpp>
 #include <jointly/robots/robot.hpp>
 
 #include <gtest/gtest.h>
@@ -139,12 +140,14 @@ TEST_P(CycleAllocations, NoneIn1000Cycles) {
   state.speed.active = c.speed_control;
   state.speed.mode = SpeedProfile::Mode::distributed;
   state.speed.desired = 0.1;
+  MetricsRecorder recorder(robot.model, controller.period, point_task(c.target));
   auto cycle = [&] {
     sense(robot.model, controller, c.target, state);
     adapt_speed(controller, state);
+    recorder.observe(state);
     step(robot.model, controller, state);
   };
-  cycle();  // the first sense sizes the holds' error list
+  cycle();  // the first sense sizes the holds' error list, the first observe the recorder's last q
   long vetoed = 0, repelled = 0;
   EXPECT_EQ(allocations_during([&] {
               for (int k = 0; k < 1000; ++k) {
