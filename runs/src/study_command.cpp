@@ -306,7 +306,7 @@ std::vector<Metric> study_metrics(const Study& study, bool heldout) {
     metrics.push_back({prefix + "collided", [of](const RunRecord& r) { return static_cast<double>(of(r).collided); }});
     if (one_kind) metrics.push_back({prefix + "fitness", [of](const RunRecord& r) { return of(r).fitness; }});
     for (const auto& [name, member] : motion)
-      metrics.push_back({prefix + name, [of, member](const RunRecord& r) { return of(r).mean.*member; }});
+      metrics.push_back({prefix + name, [of, field = member](const RunRecord& r) { return of(r).mean.*field; }});
   }
   return metrics;
 }
