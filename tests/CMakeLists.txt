@@ -16,6 +16,9 @@ target_compile_definitions(jointly_tests PRIVATE
 add_dependencies(jointly_tests jointly)
 include(GoogleTest)
 gtest_discover_tests(jointly_tests DISCOVERY_TIMEOUT 60)
+# The test programs link the libraries' machine code without link-time optimisation (the objects
+# carry both): LTO speeds up the cycle the benchmarks measure, and only lengthens the test links.
+set_target_properties(jointly_tests PROPERTIES INTERPROCEDURAL_OPTIMIZATION OFF)
 
 # `jointly view`'s page in headless Chromium (tests/browser/viewer_test.mjs); it skips (exit 77)
 # without Chromium or the three.js cache, and is skipped here without node: scripts/setup installs
@@ -32,6 +35,7 @@ set_tests_properties(viewer_in_chromium PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 1
 # so that nothing else runs on that allocator (tests/allocations/cycle_allocations_test.cpp).
 add_executable(jointly_allocation_tests allocations/cycle_allocations_test.cpp)
 target_link_libraries(jointly_allocation_tests PRIVATE jointly_robots jointly_fitness GTest::gtest_main)
+set_target_properties(jointly_allocation_tests PROPERTIES INTERPROCEDURAL_OPTIMIZATION OFF)
 gtest_discover_tests(jointly_allocation_tests DISCOVERY_TIMEOUT 60)
 
 # The island model on two MPI ranks of this machine (tests/mpi/): mpirun oversubscribes the two
@@ -40,6 +44,7 @@ if(jointly_with_mpi)
   file(GLOB mpi_test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/mpi/*.cpp)
   add_executable(jointly_island_tests ${mpi_test_sources})
   target_link_libraries(jointly_island_tests PRIVATE jointly_runs GTest::gtest)
+  set_target_properties(jointly_island_tests PROPERTIES INTERPROCEDURAL_OPTIMIZATION OFF)
   target_compile_definitions(jointly_island_tests PRIVATE JOINTLY_CONFIGS="${CMAKE_SOURCE_DIR}/runs/configs")
   find_program(JOINTLY_MPIRUN NAMES mpirun mpiexec REQUIRED)
   add_test(NAME islands_on_two_ranks COMMAND ${JOINTLY_MPIRUN} -n 2 --oversubscribe $<TARGET_FILE:jointly_island_tests>)

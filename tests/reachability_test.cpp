@@ -10,8 +10,6 @@
 namespace jointly {
 namespace {
 
-using testing::hrp2;
-
 Frame left_sole(const Robot& robot, const Eigen::VectorXd& q) {
   Data data = make_data(robot.model);
   set_configuration(robot.model, data, q);
@@ -23,7 +21,7 @@ Frame left_sole(const Robot& robot, const Eigen::VectorXd& q) {
 
 // The answer's posture, checked from scratch against what the oracle promises.
 void expect_verified(const Reachability& r, const Vec3& target, const std::vector<int>& locked = {}) {
-  const Robot& robot = hrp2().robot;
+  const Robot& robot = testing::hrp2().robot;
   const Model& model = robot.model;
   const Eigen::VectorXd& q = r.posture;
   ASSERT_EQ(q.size(), model.size());
@@ -31,18 +29,18 @@ void expect_verified(const Reachability& r, const Vec3& target, const std::vecto
   set_configuration(model, data, q);
   forward_kinematics(model, data);
   EXPECT_LE((world_point(model, data, robot.hand) - target).norm(), 0.01);
-  const Frame held = left_sole(robot, hrp2().q0), now = left_sole(robot, q);
+  const Frame held = left_sole(robot, testing::hrp2().q0), now = left_sole(robot, q);
   EXPECT_LE((now.translation - held.translation).norm(), 1e-6);
   const Mat3 turn = now.rotation.transpose() * held.rotation;
   EXPECT_GT(turn.trace(), 1.0);  // under 90 degrees, so that the skew part measures the angle
   EXPECT_LE(0.5 * Vec3(turn(2, 1) - turn(1, 2), turn(0, 2) - turn(2, 0), turn(1, 0) - turn(0, 1)).norm(), 1e-6);
-  const SupportPolygon polygon = stance_controller(robot, hrp2().q0, robot.default_gains).support;
+  const SupportPolygon polygon = stance_controller(robot, testing::hrp2().q0, robot.default_gains).support;
   EXPECT_GE(support_geometry(polygon, center_of_mass(model, data).head<2>()).edge_distance, 0.01);
   for (int i = 0; i < model.size(); ++i) {
     EXPECT_GE(q[i], model.joints[i].lower) << model.joints[i].name;
     EXPECT_LE(q[i], model.joints[i].upper) << model.joints[i].name;
   }
-  for (int j : locked) EXPECT_EQ(q[j], hrp2().q0[j]) << model.joints[j].name << " is locked and moved";
+  for (int j : locked) EXPECT_EQ(q[j], testing::hrp2().q0[j]) << model.joints[j].name << " is locked and moved";
 }
 
 TEST(Reachability, CertifiesEveryTargetOfTheTestGrid) {
@@ -52,7 +50,7 @@ TEST(Reachability, CertifiesEveryTargetOfTheTestGrid) {
     for (double y : {-0.45, -0.2, 0.05})
       for (double z : {0.05, 0.35, 0.7, 1.0}) {
         const Vec3 target(x, y, z);
-        const Reachability r = certify_reachable(hrp2().robot, hrp2().q0, {}, target);
+        const Reachability r = certify_reachable(testing::hrp2().robot, testing::hrp2().q0, {}, target);
         EXPECT_TRUE(r.reachable) << target.transpose() << ": best " << r.check.hand_distance << " m";
         if (!r.reachable) continue;
         ++certified;
@@ -63,10 +61,10 @@ TEST(Reachability, CertifiesEveryTargetOfTheTestGrid) {
 
 TEST(Reachability, LockedJointsStayWhereTheyStart) {
   // The controller reaches this target with these three agents failed (hrp2_reach_test.cpp).
-  const Robot& robot = hrp2().robot;
+  const Robot& robot = testing::hrp2().robot;
   const std::vector<int> locked = joint_indices(robot, {"CHEST_JOINT0", "RARM_JOINT2", "RARM_JOINT4"}, "test");
   const Vec3 target(0.3, -0.3, 0.35);
-  const Reachability r = certify_reachable(robot, hrp2().q0, locked, target);
+  const Reachability r = certify_reachable(robot, testing::hrp2().q0, locked, target);
   ASSERT_TRUE(r.reachable) << r.check.hand_distance;
   expect_verified(r, target, locked);
 }
@@ -74,7 +72,7 @@ TEST(Reachability, LockedJointsStayWhereTheyStart) {
 TEST(Reachability, WithManyLockedJointsEveryAnswerIsVerified) {
   // Twelve locked agents over the corners of the grid: some targets remain reachable, some not;
   // every answer of the oracle must still pass the check.
-  const Robot& robot = hrp2().robot;
+  const Robot& robot = testing::hrp2().robot;
   const std::vector<int> locked = joint_indices(
       robot, {"RLEG_JOINT0", "RLEG_JOINT3", "CHEST_JOINT0", "HEAD_JOINT1", "LARM_JOINT2", "RARM_JOINT0", "RARM_JOINT2",
               "RARM_JOINT3", "RARM_JOINT5", "LARM_JOINT0", "LARM_JOINT4", "HEAD_JOINT0"},
@@ -84,7 +82,7 @@ TEST(Reachability, WithManyLockedJointsEveryAnswerIsVerified) {
     for (double y : {-0.45, 0.05})
       for (double z : {0.05, 0.7}) {
         const Vec3 target(x, y, z);
-        const Reachability r = certify_reachable(robot, hrp2().q0, locked, target);
+        const Reachability r = certify_reachable(robot, testing::hrp2().q0, locked, target);
         if (!r.reachable) continue;
         ++reachable;
         expect_verified(r, target, locked);
@@ -95,15 +93,15 @@ TEST(Reachability, WithManyLockedJointsEveryAnswerIsVerified) {
 
 TEST(Reachability, FarOutsideTheWorkspaceIsUnknown) {
   const Vec3 target(5.0, -0.2, 0.7);  // 5 m in front: the arm spans well under 1.5 m
-  const Reachability r = certify_reachable(hrp2().robot, hrp2().q0, {}, target);
+  const Reachability r = certify_reachable(testing::hrp2().robot, testing::hrp2().q0, {}, target);
   EXPECT_FALSE(r.reachable);
   EXPECT_GT(r.check.hand_distance, 3.5);
   EXPECT_EQ(r.starts_tried, 1 + OracleOptions{}.perturbed_starts + OracleOptions{}.random_starts);
 }
 
 TEST(Reachability, CheckPostureRejectsAMovedLockedJointAndALiftedFoot) {
-  const Robot& robot = hrp2().robot;
-  const Eigen::VectorXd& q0 = hrp2().q0;
+  const Robot& robot = testing::hrp2().robot;
+  const Eigen::VectorXd& q0 = testing::hrp2().q0;
   const int elbow = robot.model.joint_index("RARM_JOINT3"), knee = robot.model.joint_index("LLEG_JOINT3");
   Eigen::VectorXd q = q0;
   q[elbow] += 1e-9;

@@ -112,8 +112,7 @@ Scenario read_scenario(const Json& json, const std::string& where) {
 
 Scenario load_scenario(const std::string& path) {
   Scenario s = read_scenario(read_json_file(path), path);
-  if (!s.heldout.empty() && std::filesystem::path(s.heldout).is_relative())
-    s.heldout = (std::filesystem::path(path).parent_path() / s.heldout).lexically_normal().string();
+  if (!s.heldout.empty()) s.heldout = relative_to(std::filesystem::path(path).parent_path().string(), s.heldout);
   return s;
 }
 

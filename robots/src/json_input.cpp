@@ -55,6 +55,11 @@ Json parse_json_text(std::string_view text, const std::string& where) {
 
 Json read_json_file(const std::string& path) { return parse_json_text(read_input_file(path, kMaxJsonBytes), path); }
 
+std::string relative_to(const std::string& dir, const std::string& path) {
+  if (std::filesystem::path(path).is_absolute()) return path;
+  return (std::filesystem::path(dir) / path).lexically_normal().string();
+}
+
 std::string key_path(const std::string& where, std::string_view key) {
   // "file.json: a.b[2].c": the file, then the path of keys inside it.
   if (where.find(": ") == std::string::npos) return where + ": " + std::string(key);

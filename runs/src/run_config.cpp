@@ -15,9 +15,9 @@ void read_fraction(const Json& object, std::string_view key, const std::string& 
   field = number_within(*it, key_path(where, key), 0, 1);
 }
 
-std::string relative_to(const std::string& dir, const std::string& path) {
-  if (path == "hrp2" || std::filesystem::path(path).is_absolute()) return path;
-  return (std::filesystem::path(dir) / path).lexically_normal().string();
+// A robot file relative to the config's folder; "hrp2" is the built-in robot, not a file.
+std::string robot_relative_to(const std::string& dir, const std::string& robot) {
+  return robot == "hrp2" ? robot : relative_to(dir, robot);
 }
 
 }  // namespace
@@ -72,7 +72,7 @@ RunConfig parse_run_config(const Json& json, const std::string& where, const std
                                "migration"});
   RunConfig c;
   c.source = json;
-  if (json.contains("robot")) c.robot = relative_to(dir, text(json["robot"], key_path(where, "robot")));
+  if (json.contains("robot")) c.robot = robot_relative_to(dir, text(json["robot"], key_path(where, "robot")));
   if (json.contains("profile")) c.profile = relative_to(dir, text(json["profile"], key_path(where, "profile")));
   const Json& scenario = required(json, "scenario", where);
   const std::string scenario_where = key_path(where, "scenario");

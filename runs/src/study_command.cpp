@@ -62,11 +62,6 @@ struct Study {
   std::optional<int> threads;
 };
 
-fs::path relative_to(const std::string& dir, const std::string& path) {
-  if (fs::path(path).is_absolute()) return path;
-  return (fs::path(dir) / path).lexically_normal();
-}
-
 // A list of at least one element; `at` names it.
 const Json& nonempty_list(const Json& value, const std::string& at, std::string_view what) {
   const Json& list = array(value, at, what);
@@ -158,7 +153,7 @@ Base read_base(const Json& json, const std::string& where, const std::string& di
   const Json& base = required(json, "base", where);
   const std::string at = key_path(where, "base");
   if (base.is_string()) {
-    const std::string file = relative_to(dir, text(base, at)).string();
+    const std::string file = relative_to(dir, text(base, at));
     return {read_json_file(file), file, fs::path(file).parent_path().string()};
   }
   if (!base.is_object()) throw InputError(at + ": expected a run config (an object) or its file, got " + shown(base));
@@ -172,7 +167,7 @@ void judge_on(Base& base, const std::string& heldout, const std::string& dir) {
   const fs::path file = relative_to(dir, heldout);
   read_json_file(file.string());  // it must be there: the runs read it only once they have trained
   Json& scenario = base.json["scenario"];
-  if (scenario.is_string()) scenario = read_json_file(relative_to(base.dir, scenario.get<std::string>()).string());
+  if (scenario.is_string()) scenario = read_json_file(relative_to(base.dir, scenario.get<std::string>()));
   if (!scenario.is_object()) return;  // the base's own parse names it
   fs::path from_base = file.lexically_relative(fs::path(base.dir).lexically_normal());
   if (from_base.empty()) from_base = fs::absolute(file);

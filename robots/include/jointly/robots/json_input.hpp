@@ -36,6 +36,9 @@ std::string read_input_file(const std::string& path, std::size_t max_bytes);
 Json read_json_file(const std::string& path);
 // Parses JSON text within the limits above; `where` names it in messages.
 Json parse_json_text(std::string_view text, const std::string& where);
+// A path that one file names, as seen from the working directory: an absolute one as it is, a
+// relative one from `dir`, the folder of the file that names it.
+std::string relative_to(const std::string& dir, const std::string& path);
 
 // Where a value sits, for messages: "profile.json: soles[1].x".
 std::string key_path(const std::string& where, std::string_view key);
