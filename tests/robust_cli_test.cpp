@@ -47,9 +47,10 @@ TEST_F(Robust, ResampledRunGivesTheSameBytesForAnyThreadsAndAfterResume) {
 
 TEST_F(Robust, TheChampionIsJudgedOnHeldOutEpisodes) {
   file("heldout.json", R"({"targets": [[0.3, -0.3, 0.8], [0.2, -0.2, 0.6]]})");
-  // The held-out file beside the config, named by the scenario: 2 episodes of it, 2 sampled.
-  const std::string with_file = file("robust_heldout.json", R"({"robot": "hrp2",
-      "scenario": {"targets": [[0.25, -0.15, 0.05]], "max_cycles": 2000, "heldout": "heldout.json", "sample": {"targets": 2}},
+  // The held-out file beside the scenario, named by it: 2 episodes of it, 2 sampled.
+  const std::string scenario = file("sampling.json", R"({"targets": [[0.25, -0.15, 0.05]], "max_cycles": 2000,
+      "heldout": "heldout.json", "sample": {"targets": 2}})");
+  const std::string with_file = file("robust_heldout.json", R"({"robot": "hrp2", "scenario": "sampling.json",
       "fitness": "energy", "population": 6, "generations": 2, "seed": 4, "heldout_every": 1})");
   evolve(with_file, "h");
   const auto alpha = nlohmann::json::parse(slurp(dir / "h" / "alpha.json"));
@@ -67,6 +68,19 @@ TEST_F(Robust, TheChampionIsJudgedOnHeldOutEpisodes) {
   while (std::getline(csv, line)) last = line, ++rows;
   EXPECT_EQ(rows, 3);
   EXPECT_EQ(std::stod(last.substr(last.rfind(',') + 1)), alpha["heldout"]["fitness"].get<double>());
+
+  // `compare --heldout-seed` meets the same episodes: the champion scores there what the run's
+  // judge gave it, bit for bit; without held-out episodes in the scenario the option is refused.
+  const std::string out = (dir / "judged").string();
+  const CliResult compared = run("compare " + (dir / "h" / "alpha.json").string() + " default --scenario " + scenario +
+                                 " --heldout-seed 4 --out " + out);
+  ASSERT_EQ(compared.status, 0) << compared.err;
+  const auto champion = nlohmann::json::parse(slurp(out + ".json"))["rows"][0];
+  EXPECT_EQ(champion["episodes"], 4);
+  EXPECT_EQ(champion["reached"], alpha["heldout"]["reached"]);
+  EXPECT_EQ(champion["fitness"]["energy"].get<double>(), alpha["heldout"]["fitness"].get<double>());
+  const std::string plain = file("plain.json", R"({"targets": [[0.25, -0.15, 0.05]]})");
+  expect_rejected("compare default --scenario " + plain + " --heldout-seed 4", {"--heldout-seed", "no held-out episodes"});
 }
 
 TEST_F(Robust, SampleTargetsWritesAScenarioEvolveReads) {

@@ -2,6 +2,8 @@
 // held-out one that no preset trains on), as a table, JSON and CSV.
 #include "cli_common.hpp"
 
+#include <jointly/core/error.hpp>
+#include <jointly/evolve/gain_problem.hpp>
 #include <jointly/fitness/fitness.hpp>
 #include <jointly/runs/commands.hpp>
 #include <jointly/runs/output.hpp>
@@ -15,6 +17,7 @@
 #include <iomanip>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <sstream>
 
 namespace jointly {
@@ -31,6 +34,7 @@ struct CompareCommand {
   std::string scenario_file;
   std::string out;
   int threads = 2;
+  std::optional<std::uint64_t> heldout_seed;
 };
 
 struct Row {
@@ -115,6 +119,17 @@ fs::path output_base(const std::string& out) {
   return base;
 }
 
+// The scenario's episodes, or with a seed the held-out judge of a run with that seed: its
+// "heldout" file's episodes and the sampled held-out stream (gain_problem.hpp), so that a run's
+// champion and other gain sets meet exactly the episodes the run judged it on. Every kind is
+// reported, whichever the evaluator is built for.
+Evaluator judge(const Robot& robot, const Scenario& scenario, std::optional<std::uint64_t> heldout_seed) {
+  if (!heldout_seed) return Evaluator(robot, scenario, FitnessKind::energy);
+  if (!has_heldout(scenario))
+    throw InputError("--heldout-seed: the scenario '" + scenario.name + "' has no held-out episodes (no \"heldout\" file, no \"sample\" block)");
+  return heldout_evaluator(robot, scenario, FitnessKind::energy, *heldout_seed);
+}
+
 void run(const CompareCommand& c) {
   const fs::path base = output_base(c.out);
   if (!c.out.empty()) check_writable_file(base.string() + ".json");
@@ -128,13 +143,14 @@ void run(const CompareCommand& c) {
     rows.push_back({file, {}});
     gains.push_back(file == "default" ? robot.default_gains : read_gains(robot, file));
   }
-  const Evaluator evaluator(robot, scenario, FitnessKind::energy);  // every kind is reported
+  const Evaluator evaluator = judge(robot, scenario, c.heldout_seed);
   tbb::task_arena arena(c.threads);
   arena.execute([&] {
     tbb::parallel_for(std::size_t{0}, rows.size(), [&](std::size_t k) { rows[k].evaluation = evaluator.evaluate(gains[k]); });
   });
   if (!c.out.empty()) {
     Json j = {{"scenario", scenario_json(scenario)}, {"rows", Json::array()}};
+    if (c.heldout_seed) j["heldout_seed"] = *c.heldout_seed;
     for (const Row& r : rows) j["rows"].push_back(row_json(r));
     const std::string json_path = base.string() + ".json";
     write_files_atomically({{json_path, json_output_text(j, json_path)}, {base.string() + ".csv", csv(rows)}});
@@ -151,6 +167,8 @@ void add_compare_command(CLI::App& app) {
   cmd->add_option("gains", options->gains_files, "alpha.json / gains files, or 'default' for the profile's gains")
       ->required();
   cmd->add_option("--scenario", options->scenario_file, "scenario (JSON); default: the built-in held-out HRP-2 set");
+  cmd->add_option("--heldout-seed", options->heldout_seed,
+                  "judge on the held-out episodes that `evolve` with this seed judges its champion on");
   cmd->add_option("--out", options->out, "write FILE.json and FILE.csv, both or neither (FILE may end in .json or .csv)");
   cmd->add_option("--threads", options->threads, "evaluation threads")->capture_default_str()->check(integer_from(1, kMaxThreads));
   cmd->callback([options] { run(*options); });
