@@ -51,6 +51,8 @@ if(TARGET NLopt::nlopt)
 else()
   set(jointly_nlopt NLopt::nlopt_cxx)
 endif()
+# pagmo2's algorithms (evolve/src/pagmo_optimizer.cpp, the only file that includes its headers).
+find_package(Pagmo REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(PkgConfig REQUIRED)

@@ -5,6 +5,7 @@
 // its elites again on each generation's function.
 #include <jointly/evolve/ga.hpp>
 #include <jointly/evolve/nlopt_optimizer.hpp>
+#include <jointly/evolve/pagmo_optimizer.hpp>
 
 #include <gtest/gtest.h>
 
@@ -68,6 +69,7 @@ std::unique_ptr<Optimizer> make(const std::string& name, const Analytic& problem
   if (name == "esch+sbplx")
     return std::make_unique<Polished>(std::make_unique<NloptOptimizer>(problem, NloptSettings{"esch", nlopt.evaluations, 0}, 11, start, 20),
                                       "sbplx", 200);
+  if (name.starts_with("pagmo-")) return std::make_unique<PagmoOptimizer>(problem, PagmoSettings{name.substr(6), 20, nlopt.evaluations}, 11, start);
   nlopt.algorithm = name;
   return std::make_unique<NloptOptimizer>(problem, nlopt, 11, start, 20);
 }
@@ -132,17 +134,23 @@ TEST_P(OnAnalytic, OneAndTwoThreadsGiveTheSameBits) {
 
 // Thresholds: the minima are 0, the start point scores 45 (sphere) and 2105 (Rosenbrock); each
 // threshold is about 3 to 5 times what the run reached when it was written (GA 0.0018 and 3.7,
-// GA + BOBYQA 5e-142 and 0.024, ESCH 0.17, CRS2 0.038, ISRES 2.8, ESCH + Sbplx 1.3e-8). The polished runs must
-// end far closer than the global runs alone.
+// GA + BOBYQA 5e-142 and 0.024, ESCH 0.17, CRS2 0.038, ISRES 2.8, ESCH + Sbplx 1.3e-8; pagmo's,
+// population 20: SGA 0.91, DE 0.25 and 1.5, SaDE 0.0096, PSO 0.99, PSO-gen 1.5, CMA-ES 2.1e-4 and
+// 0.35, xNES 0.14). The polished runs must end far closer than the global runs alone.
 INSTANTIATE_TEST_SUITE_P(Optimizers, OnAnalytic,
                          ::testing::Values(Case{"ga", "sphere", 0.01}, Case{"ga", "rosenbrock", 15.0},
                                            Case{"ga+bobyqa", "sphere", 1e-6}, Case{"ga+bobyqa", "rosenbrock", 0.1},
                                            Case{"esch", "sphere", 0.6}, Case{"crs2", "sphere", 0.15},
-                                           Case{"isres", "sphere", 10.0}, Case{"esch+sbplx", "sphere", 1e-6}),
+                                           Case{"isres", "sphere", 10.0}, Case{"esch+sbplx", "sphere", 1e-6},
+                                           Case{"pagmo-sga", "sphere", 4.0}, Case{"pagmo-de", "sphere", 1.0},
+                                           Case{"pagmo-sade", "sphere", 0.05}, Case{"pagmo-pso", "sphere", 4.0},
+                                           Case{"pagmo-pso_gen", "sphere", 6.0}, Case{"pagmo-cmaes", "sphere", 1e-3},
+                                           Case{"pagmo-xnes", "sphere", 0.6}, Case{"pagmo-cmaes", "rosenbrock", 1.5},
+                                           Case{"pagmo-de", "rosenbrock", 6.0}),
                          [](const ::testing::TestParamInfo<Case>& info) {
                            std::string name = info.param.optimizer + "_" + info.param.function;
                            for (char& c : name)
-                             if (c == '+') c = '_';
+                             if (c == '+' || c == '-') c = '_';
                            return name;
                          });
 

@@ -108,6 +108,69 @@ std::string islands_csv(const std::vector<IslandReport>& reports) {
   return s.str();
 }
 
+// A run with several objectives: its Pareto front, every member with its metrics on the training
+// episodes and, with a judge, on the held-out ones, and the hypervolume it dominates up to the
+// start (the default gains) on each. front.json's members are gains files (`reach --alpha
+// front.json#K`); front.csv has one row a member.
+std::vector<OutputFile> front_files(const Robot& robot, const RunConfig& c, const PagmoOptimizer& optimizer,
+                                    const std::optional<GainProblem>& judge, const fs::path& dir) {
+  const GainProblem& problem = *optimizer.problem().extract<GainProblem>();
+  const std::vector<Individual> front = optimizer.front();
+  std::vector<Individual> heldout;  // the members, then the start
+  if (judge) {
+    for (const Individual& i : front) heldout.push_back({i.genes, {}});
+    heldout.push_back({optimizer.first().genes, {}});
+    judge->evaluate_all(heldout, c.threads);
+  }
+  Json names = Json::array();
+  for (FitnessKind kind : c.objectives) names.push_back(fitness_name(kind));
+  auto values_of = [&](const std::vector<Individual>& individuals, std::size_t count) {
+    std::vector<std::vector<double>> values;
+    for (std::size_t k = 0; k < count; ++k) values.push_back(optimizer.objective_values(individuals[k].evaluation));
+    return values;
+  };
+  const std::vector<std::vector<double>> train = values_of(front, front.size());
+  const std::vector<double> reference = optimizer.objective_values(optimizer.first().evaluation);
+  Json volume = {{"reference", "the default gains"}, {"train", {{"at", reference}, {"value", hypervolume(train, reference)}}}};
+  if (judge) {
+    const std::vector<double> at = optimizer.objective_values(heldout.back().evaluation);
+    volume["heldout"] = {{"at", at}, {"value", hypervolume(values_of(heldout, front.size()), at)}};
+  }
+  std::ostringstream csv;
+  csv.precision(17);
+  csv << "member";
+  for (const Json& name : names) csv << ',' << name.get<std::string>();
+  csv << ",reached,episodes,time_s,distance_m,energy_J,smoothness,chatter";
+  if (judge) {
+    for (const Json& name : names) csv << ",heldout_" << name.get<std::string>();
+    csv << ",heldout_reached,heldout_episodes";
+  }
+  csv << '\n';
+  Json members = Json::array();
+  for (std::size_t k = 0; k < front.size(); ++k) {
+    const Evaluation& e = front[k].evaluation;
+    Json member = {{"objectives", train[k]}, {"train", evaluation_json(e)}, {"gains", gains_json(robot, problem.gains(front[k].genes))}};
+    const MotionMetrics& m = e.mean;
+    csv << k;
+    for (double v : train[k]) csv << ',' << v;
+    csv << ',' << e.reached << ',' << e.episodes << ',' << m.time << ',' << m.distance << ',' << m.energy << ','
+        << m.smoothness << ',' << m.chatter;
+    if (judge) {
+      const Evaluation& h = heldout[k].evaluation;
+      member["heldout"] = evaluation_json(h);
+      for (double v : optimizer.objective_values(h)) csv << ',' << v;
+      csv << ',' << h.reached << ',' << h.episodes;
+    }
+    csv << '\n';
+    members.push_back(std::move(member));
+  }
+  const Json front_json = {{"robot", robot.model.name}, {"objectives", names}, {"seed", c.seed},
+                           {"evaluations", optimizer.evaluations()}, {"config", result_config(c)},
+                           {"hypervolume", volume}, {"members", members}};
+  const std::string front_path = (dir / "front.json").string();
+  return {{(dir / "front.csv").string(), csv.str()}, {front_path, json_output_text(front_json, front_path)}};
+}
+
 // The files of a finished run, written together; on islands by rank 0, for the best island.
 struct RunResult {
   const Individual& champion;
@@ -116,13 +179,15 @@ struct RunResult {
   const HeldoutCurve* curve;          // history.csv's heldout_fitness column, if any
   std::optional<std::size_t> island;
   std::string islands_csv;
+  std::vector<OutputFile> front;  // front.json and front.csv, with several objectives
 };
 
 // Writes the result files; the path of alpha.json.
 std::string write_result(const Robot& robot, const RunConfig& c, const GainProblem& problem, const fs::path& dir,
                          const RunResult& r) {
   Json alpha = alpha_json(robot, c, problem, r.champion, r.heldout);
-  std::vector<OutputFile> files = {{(dir / "history.csv").string(), history_csv(r.history, r.curve)}};
+  std::vector<OutputFile> files = r.front;
+  files.push_back({(dir / "history.csv").string(), history_csv(r.history, r.curve)});
   if (r.island) {
     alpha["island"] = *r.island;
     files.push_back({(dir / "islands.csv").string(), r.islands_csv});
@@ -240,9 +305,12 @@ EvolutionEnd Evolution::finish() {
   const int generation = optimizer_->history().empty() ? 0 : optimizer_->history().back().generation;
   if (!network_) {
     const Individual& champion = optimizer_->champion();
+    const auto* pagmo = dynamic_cast<const PagmoOptimizer*>(optimizer_.get());
+    std::vector<OutputFile> front;
+    if (pagmo && !pagmo->objectives().empty()) front = front_files(robot_, config_, *pagmo, judge_, dir_);
     const std::string alpha = write_result(robot_, config_, problem, dir_,
                                            {champion, optimizer_->history(), heldout(champion), judges_curve_ ? &curve_ : nullptr,
-                                            std::nullopt, ""});
+                                            std::nullopt, "", std::move(front)});
     return {false, true, generation, alpha, champion.evaluation, std::nullopt};
   }
   const std::vector<IslandReport> reports = gather_reports(*network_, *optimizer_, island_->migrations());
@@ -250,7 +318,7 @@ EvolutionEnd Evolution::finish() {
   const std::size_t best = best_island(reports);
   const Individual& champion = reports[best].champion;
   const std::string alpha = write_result(robot_, config_, problem, dir_,
-                                         {champion, reports[best].history, heldout(champion), nullptr, best, islands_csv(reports)});
+                                         {champion, reports[best].history, heldout(champion), nullptr, best, islands_csv(reports), {}});
   return {false, true, generation, alpha, champion.evaluation, best};
 }
 

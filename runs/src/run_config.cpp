@@ -40,8 +40,16 @@ void read_optimizer(const Json& o, const std::string& where, RunConfig& c) {
     c.nlopt.algorithm = text(required(o, "algorithm", where), key_path(where, "algorithm"));
     if (c.nlopt.algorithm != "esch" && c.nlopt.algorithm != "crs2" && c.nlopt.algorithm != "isres")
       throw InputError(key_path(where, "algorithm") + ": unknown NLopt algorithm '" + c.nlopt.algorithm + "' (esch, crs2, isres)");
+  } else if (c.optimizer == "pagmo") {
+    require_object(o, where, {"name", "algorithm", "polish", "polish_evaluations"});
+    const std::string algorithm_where = key_path(where, "algorithm");
+    c.pagmo.algorithm = text(required(o, "algorithm", where), algorithm_where);
+    const auto& names = pagmo_algorithms();
+    if (c.pagmo.algorithm != "nsga2" && std::find(names.begin(), names.end(), c.pagmo.algorithm) == names.end())
+      throw InputError(algorithm_where + ": unknown pagmo algorithm '" + c.pagmo.algorithm + "' (" + pagmo_algorithm_list() +
+                       "; nsga2 with several objectives)");
   } else {
-    throw InputError(name_where + ": unknown optimizer '" + c.optimizer + "' (ga or nlopt)");
+    throw InputError(name_where + ": unknown optimizer '" + c.optimizer + "' (ga, nlopt or pagmo)");
   }
   if (o.contains("polish")) {
     c.polish = text(o["polish"], key_path(where, "polish"));
@@ -62,6 +70,37 @@ void read_migration(const Json& m, const std::string& where, MigrationSettings& 
   const std::optional<Topology> topology = topology_named(name);
   if (!topology) throw InputError(key_path(where, "topology") + ": unknown topology '" + name + "' (ring or full)");
   migration.topology = *topology;
+}
+
+// "fitness": one kind, or a list of two or three (several objectives: pagmo's nsga2).
+void read_fitness(const Json& fitness, const std::string& where, RunConfig& c) {
+  if (!fitness.is_array()) {
+    c.fitness = fitness_kind(text(fitness, where), where);
+    return;
+  }
+  if (fitness.size() < 2 || fitness.size() > 3)
+    throw InputError(where + ": expected one fitness kind or a list of two or three, got " + shown(fitness));
+  for (std::size_t k = 0; k < fitness.size(); ++k) {
+    const std::string item = where + "[" + std::to_string(k) + "]";
+    const FitnessKind kind = fitness_kind(text(fitness[k], item), item);
+    if (std::find(c.objectives.begin(), c.objectives.end(), kind) != c.objectives.end())
+      throw InputError(item + ": '" + std::string(fitness_name(kind)) + "' is listed twice");
+    c.objectives.push_back(kind);
+  }
+  c.fitness = c.objectives.front();
+}
+
+// Several objectives are pagmo's nsga2, whether the optimizer says so or is left out.
+void choose_nsga2(const Json& json, const std::string& where, RunConfig& c) {
+  if (c.objectives.empty()) return;
+  if (json.contains("optimizer") && c.optimizer != "pagmo")
+    throw InputError(key_path(where, "optimizer.name") + ": several objectives (\"fitness\": [...]) need pagmo's nsga2, not " +
+                     c.optimizer);
+  if (!c.polish.empty()) throw InputError(key_path(where, "optimizer.polish") + ": a Pareto front has no one champion to polish");
+  if (!json.contains("optimizer")) {
+    c.optimizer = "pagmo";
+    c.pagmo.algorithm = "nsga2";
+  }
 }
 
 }  // namespace
@@ -85,10 +124,13 @@ RunConfig parse_run_config(const Json& json, const std::string& where, const std
     if (!c.scenario.heldout.empty()) c.scenario.heldout = relative_to(dir, c.scenario.heldout);
   }
   const std::string fitness_where = key_path(where, "fitness");
-  c.fitness = fitness_kind(text(required(json, "fitness", where), fitness_where), fitness_where);
-  if (c.fitness == FitnessKind::speed_error && c.scenario.speed.shape == SpeedProfile::Shape::none)
+  read_fitness(required(json, "fitness", where), fitness_where, c);
+  const bool speed_error = c.fitness == FitnessKind::speed_error ||
+                           std::find(c.objectives.begin(), c.objectives.end(), FitnessKind::speed_error) != c.objectives.end();
+  if (speed_error && c.scenario.speed.shape == SpeedProfile::Shape::none)
     throw InputError(fitness_where + ": speed_error needs a scenario with a \"speed\" profile");
   if (json.contains("optimizer")) read_optimizer(json["optimizer"], key_path(where, "optimizer"), c);
+  choose_nsga2(json, where, c);
   read_integer(json, "population", where, 2, kMaxPopulation, c.ga.population);
   read_integer(json, "generations", where, 0, kMaxGenerations, c.ga.generations);
   if (json.contains("migration")) read_migration(json["migration"], key_path(where, "migration"), c.migration);
@@ -101,6 +143,15 @@ RunConfig parse_run_config(const Json& json, const std::string& where, const std
   // NLopt gets the GA's budget: the first population, then the children of every generation.
   c.nlopt.evaluations = static_cast<long>(c.ga.population) +
                         static_cast<long>(c.ga.generations) * std::max(0, c.ga.population - c.ga.elites);
+  c.pagmo.population = c.ga.population;
+  c.pagmo.evaluations = c.nlopt.evaluations;
+  // The gain problem's dimension waits for the robot; pagmo's population rules do not depend on it.
+  if (c.optimizer == "pagmo") {
+    check_pagmo_settings(c.pagmo, 2, std::max<std::size_t>(1, c.objectives.size()), where);
+    if (c.scenario.sample.targets > 0 && c.scenario.sample.per_generation)
+      throw InputError(key_path(where, "scenario.sample.resample") + ": pagmo's algorithms keep their population's fitness "
+                       "from one generation to the next; episodes drawn anew every generation need the GA (or \"never\")");
+  }
   if (json.contains("gene_bounds")) {
     const Vec2 b = interval(json["gene_bounds"], key_path(where, "gene_bounds"), kMinLog10Gain, kMaxLog10Gain);
     c.gene_min = b[0];
@@ -121,6 +172,8 @@ std::unique_ptr<Optimizer> polished(const RunConfig& c, std::unique_ptr<Optimize
 
 std::unique_ptr<Optimizer> make_optimizer(const RunConfig& c, Problem problem, const Genes& start) {
   if (c.optimizer == "ga") return polished(c, std::make_unique<Ga>(std::move(problem), c.ga, c.seed, std::vector<Genes>{start}));
+  if (c.optimizer == "pagmo")
+    return polished(c, std::make_unique<PagmoOptimizer>(std::move(problem), c.pagmo, c.seed, start, c.objectives));
   return polished(c, std::make_unique<NloptOptimizer>(std::move(problem), c.nlopt, c.seed, start, c.ga.population));
 }
 

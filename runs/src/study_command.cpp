@@ -9,7 +9,7 @@
 //   "fitness": ["time", "distance", "energy"],           at least one, each once
 //   "optimizers": [{"name": "ga", "label": "ga"}, ...],  optional, default the base's; a run
 //                  config's "optimizer" object, plus a "label" naming its groups (default "ga",
-//                  "nlopt-ALGORITHM", with "-POLISH" when it polishes)
+//                  "nlopt-ALGORITHM" or "pagmo-ALGORITHM", with "-POLISH" when it polishes)
 //   "seeds": [1, 2, 3],                                  at least one, each once
 //   "heldout": "scenarios/hrp2_heldout.json",            optional: judges every champion (the
 //                                                        scenario's own "heldout" otherwise)
@@ -103,7 +103,7 @@ std::vector<std::uint64_t> read_seeds(const Json& json, const std::string& where
 }
 
 std::string default_label(const RunConfig& c) {
-  std::string label = c.optimizer == "ga" ? "ga" : "nlopt-" + c.nlopt.algorithm;
+  std::string label = c.optimizer == "ga" ? "ga" : c.optimizer + "-" + (c.optimizer == "pagmo" ? c.pagmo.algorithm : c.nlopt.algorithm);
   return c.polish.empty() ? label : label + "-" + c.polish;
 }
 

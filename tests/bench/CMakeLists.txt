@@ -8,16 +8,10 @@ target_include_directories(jointly_bench SYSTEM PRIVATE ${FCL_INCLUDE_DIRS})
 target_link_libraries(jointly_bench PRIVATE ${FCL_LINK_LIBRARIES})
 
 # Google Benchmark program: evaluation throughput, and our GA next to pagmo2's optimisers at equal
-# budget. pagmo2 (libpagmo-dev, installed by scripts/setup --bench) is optional: without it the
-# program measures the throughput and the GA alone.
+# budget (pagmo2 is a dependency of jointly::evolve).
 add_executable(jointly_evolve_bench evolve_bench.cpp)
 target_include_directories(jointly_evolve_bench PRIVATE ${CMAKE_SOURCE_DIR}/tests)
 target_link_libraries(jointly_evolve_bench PRIVATE jointly_evolve benchmark::benchmark)
 target_compile_definitions(jointly_evolve_bench PRIVATE JOINTLY_CONFIGS="${CMAKE_SOURCE_DIR}/runs/configs")
-find_package(Pagmo CONFIG QUIET)
-if(Pagmo_FOUND)
-  target_link_libraries(jointly_evolve_bench PRIVATE Pagmo::pagmo)
-  target_compile_definitions(jointly_evolve_bench PRIVATE JOINTLY_HAVE_PAGMO)
-else()
-  message(STATUS "pagmo2 not found: jointly_evolve_bench without the pagmo comparison (scripts/setup --bench)")
-endif()
+target_link_libraries(jointly_evolve_bench PRIVATE Pagmo::pagmo)
+target_compile_definitions(jointly_evolve_bench PRIVATE JOINTLY_HAVE_PAGMO)

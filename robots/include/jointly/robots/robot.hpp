@@ -78,7 +78,9 @@ Eigen::VectorXd with_joint_values(const Robot& robot, Eigen::VectorXd q, const J
 double gain(const Json& value, const std::string& where);
 // {joint: {"alpha_target": a, "alpha_com": b}} over `gains`.
 Gains with_joint_gains(const Robot& robot, Gains gains, const Json& joints, const std::string& where);
-// Gains from {"gains": {"joint": {"alpha_target": a, "alpha_com": b}}}, over the robot's defaults.
+// Gains from {"gains": {"joint": {"alpha_target": a, "alpha_com": b}}}, over the robot's defaults;
+// "FILE#K" reads member K of a Pareto front (FILE's "members" list, front.json of a run with
+// several objectives), a K beyond it is an InputError.
 Gains read_gains(const Robot& robot, const std::string& path);
 Json gains_json(const Robot& robot, const Gains& gains);
 

@@ -8,17 +8,24 @@
 //   "scenario": "path/to/scenario.json" | {...}, see fitness/scenario.hpp
 //   "fitness": "time" | "distance" | "energy" | "deviation" | "chatter" | "speed_error",
 //              (speed_error: the scenario needs a "speed")
+//            | ["time", "energy"],           two or three kinds, each once: several objectives,
+//                                            pagmo's nsga2 (the optimizer may be omitted or name it),
+//                                            and the result is a Pareto front (front.json)
 //   "optimizer": {"name": "ga", "tournament": 3, "elites": 2, "crossover_rate": 0.9,
 //                 "mutation_rate": 0.3, "mutation_sigma": 0.07, "stall_generations": 0,
 //                 "max_evaluations": 0}
-//              | {"name": "nlopt", "algorithm": "esch" | "crs2" | "isres"},
+//              | {"name": "nlopt", "algorithm": "esch" | "crs2" | "isres"}
+//              | {"name": "pagmo", "algorithm": "sga" | "de" | "sade" | "pso" | "pso_gen" | "cmaes" |
+//                                               "xnes" | "nsga2"},
+//                 (nsga2 only with several objectives)
 //                 plus for either: "polish": "bobyqa" | "sbplx", "polish_evaluations": N
-//   "population": 24, "generations": 30,          NLopt gets the GA's budget of evaluations:
+//   "population": 24, "generations": 30,          NLopt and pagmo get the GA's budget of evaluations:
 //                                                 population + generations x (population - elites)
 //   "gene_bounds": [-4, 0],                       log10 of the smallest and largest gain
 //   "seed": 1, "threads": 2,
 //   "output": "out/energy",                       relative to the working directory
-//   "checkpoint_every": 5,                        generations (GA only); 0: never
+//   "checkpoint_every": 5,                        generations (GA only: NLopt's and pagmo's state
+//                                                 cannot be written); 0: never
 //   "heldout_every": 5,                           generations: the champion's held-out fitness in
 //                                                 history.csv, when the scenario samples or names a
 //                                                 "heldout" file (fitness/scenario.hpp); 0: never
@@ -38,6 +45,7 @@
 #include <jointly/evolve/ga.hpp>
 #include <jointly/evolve/islands.hpp>
 #include <jointly/evolve/nlopt_optimizer.hpp>
+#include <jointly/evolve/pagmo_optimizer.hpp>
 #include <jointly/fitness/fitness.hpp>
 #include <jointly/robots/json_input.hpp>
 
@@ -60,10 +68,12 @@ struct RunConfig {
   std::string robot;  // empty: the profile's "urdf", else hrp2
   std::string profile;
   Scenario scenario;
-  FitnessKind fitness = FitnessKind::energy;
-  std::string optimizer = "ga";  // "ga" or "nlopt"
+  FitnessKind fitness = FitnessKind::energy;  // with several objectives, the first
+  std::vector<FitnessKind> objectives;        // several objectives; empty: one, `fitness`
+  std::string optimizer = "ga";  // "ga", "nlopt" or "pagmo"
   GaSettings ga;
   NloptSettings nlopt;
+  PagmoSettings pagmo;
   std::string polish;  // empty: none
   long polish_evaluations = 200;
   double gene_min = -4, gene_max = 0;
@@ -77,7 +87,7 @@ struct RunConfig {
 };
 
 RunConfig read_run_config(const std::string& path);
-// An "optimizer" object (the schema above) into `c`: optimizer, ga, nlopt, polish and
+// An "optimizer" object (the schema above) into `c`: optimizer, ga, nlopt, pagmo, polish and
 // polish_evaluations; `where` names the object in messages.
 void read_optimizer(const Json& optimizer, const std::string& where, RunConfig& c);
 // Parses a config held in memory; `dir` is where relative paths start.
