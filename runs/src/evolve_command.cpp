@@ -58,14 +58,14 @@ void run(EvolveCommand cmd) {
   std::cout << "champion " << fitness_name(c.fitness) << " fitness " << end.champion.fitness << " (" << end.champion.reached
             << "/" << end.champion.episodes << " episodes reached"
             << (end.island ? ", island " + std::to_string(*end.island) : std::string()) << "); wrote " << end.alpha_path
-            << (end.island ? ", history.csv and islands.csv\n" : " and history.csv\n");
+            << (end.island ? ", history.csv and islands.csv\n" : c.objectives.empty() ? " and history.csv\n" : ", history.csv, front.json and front.csv\n");
 }
 
 }  // namespace
 
 void add_evolve_command(CLI::App& app) {
   auto options = std::make_shared<EvolveCommand>();
-  CLI::App* cmd = app.add_subcommand("evolve", "Evolve the agents' gains on a scenario (GA or NLopt)");
+  CLI::App* cmd = app.add_subcommand("evolve", "Evolve the agents' gains on a scenario (GA, NLopt or pagmo; a Pareto front with several objectives)");
   cmd->add_option("--config", options->config_file, "run config (JSON); presets in runs/configs/")->required();
   cmd->add_option("--seed", options->seed, "override the config's seed")->check(integer_from(0, kMaxSeed));
   cmd->add_option("--threads", options->threads, "evaluation threads (the result does not depend on it)")
