@@ -38,7 +38,7 @@ AgentData make_agent_data(const Model& model) {
   a.grad_com = Eigen::VectorXd::Zero(n);
   a.step = Eigen::VectorXd::Zero(n);
   a.step_scale = Eigen::VectorXd::Ones(n);
-  a.last_target_part = Eigen::VectorXd::Zero(n);
+  a.last_asked_step = Eigen::VectorXd::Zero(n);
   return a;
 }
 

@@ -37,11 +37,10 @@ void sense(const Model& model, const Controller& controller, const Vec3& target,
 
 namespace {
 
-// Eq. 4 for one agent, within its speed and position limits, with the target's part scaled by the
-// agent's own damping.
-double agent_step(const JointModel& joint, double q, double target_part, double com_part, double period) {
+// Eq. 4 for one agent, within its speed and position limits.
+double agent_step(const JointModel& joint, double q, double asked, double period) {
   const double reach = joint.max_speed * period;
-  return std::clamp(q + std::clamp(target_part + com_part, -reach, reach), joint.lower, joint.upper) - q;
+  return std::clamp(q + std::clamp(asked, -reach, reach), joint.lower, joint.upper) - q;
 }
 
 // The target's share of the step. Eq. 4's gamma = D1 / (D1 + D2) gives the COM objective half
@@ -54,21 +53,29 @@ double target_share(const SupportGeometry& g) {
   return g.edge_distance >= g.centre_distance ? 1.0 : g.edge_distance / g.centre_distance;
 }
 
-// Each agent damps its own pull to the target when it turns back (Rprop's rule, on the agent's
-// own history only): a target part against the one it had last cycle halves its scale, every
-// other cycle lets the scale grow back by kRegrowth up to 1. The paper's fixed gain is kept
-// wherever the agent goes one way. Where the gain is too large for the curvature it meets (a
-// locked shoulder leaves the hand to the legs and the chest, whose long levers move it by
-// centimetres per cycle), eq. 4 overshoots the target every cycle and the joints reverse at their
-// speed limit: with RARM_JOINT1 locked, towards (0.26, -0.60, 1.33), the worst joint reversed 89
-// times a second and the episode took 48 kJ. Halving at each turn ends such an oscillation within
-// a few cycles. The balance part is never damped: it must answer at once when the COM nears the
-// edge, and where it and the target pull against each other the target's part keeps its sign.
-double damped_target_part(double target_part, double& last_target_part, double& scale) {
-  constexpr double kTurnDamping = 0.5, kRegrowth = 1.2;
-  scale = target_part * last_target_part < 0 ? scale * kTurnDamping : std::min(1.0, scale * kRegrowth);
-  last_target_part = target_part;
-  return scale * target_part;
+// Below this target share (the COM within a fifth of its distance to the centre from the edge)
+// the balance part of a step is never damped: there it must answer at once.
+constexpr double kBalanceFirstShare = 0.2;
+
+// Each agent damps its own step when it turns back (Rprop's rule, on the agent's own history
+// only): a step asked against the one asked last cycle shrinks the scale by kTurnDamping, every
+// other cycle lets it grow back by kRegrowth up to 1. The paper's fixed gains are kept wherever
+// the agent goes one way. Where a gain is too large for the curvature it meets (a locked shoulder
+// leaves the hand to the legs and the chest, whose long levers move it by centimetres per cycle)
+// eq. 4 overshoots every cycle and the joints reverse at their speed limit; and near a body the
+// target, clearance and balance parts of a knee's or an ankle's step are each 2-5 mrad and cancel
+// to a few tenths of a mrad whose sign flips every cycle (the three objectives' balance point
+// oscillates). The turn is judged on the whole step, the balance part included, since it is the
+// sum that flips while the target and clearance parts alone keep their sign; and the whole step is
+// scaled, so that damping moves no balance point: scaling the target's part alone would let the
+// balance part win, then lose as the scale grows back, a slower oscillation of its own. Only near
+// the support edge (target share below kBalanceFirstShare) is the balance part left whole.
+double damped_step(double pull, double balance, bool balance_first, double& last_asked, double& scale) {
+  constexpr double kTurnDamping = 0.3, kRegrowth = 1.1;
+  const double asked = pull + balance;
+  scale = asked * last_asked < 0 ? scale * kTurnDamping : std::min(1.0, scale * kRegrowth);
+  last_asked = asked;
+  return scale * pull + (balance_first ? balance : scale * balance);
 }
 
 // How many times larger agent i's step dq, now taken (q is where it ended), could have been
@@ -122,6 +129,7 @@ void step(const Model& model, const Controller& controller, CycleState& state) {
   const Eigen::VectorXd& speed_gain = state.speed.gain;
   const double clear = state.clearance.priority;
   const double clearance_weight = gamma * clear * controller.clearance.gain;
+  const bool balance_first = gamma < kBalanceFirstShare;
   for (int i = 0; i < model.size(); ++i) {
     const bool free = !controller.locked[i] && !controller.holds.held[i];
     if (!free) {
@@ -132,9 +140,8 @@ void step(const Model& model, const Controller& controller, CycleState& state) {
     const double target_part = -gamma * (1 - clear) * speed_gain[i] * controller.gains.alpha_target[i] * a.grad_target[i];
     const double com_part = -(1 - gamma) * speed_gain[i] * controller.gains.alpha_com[i] * a.grad_com[i];
     const double clearance_part = -clearance_weight * state.clearance.gradient[i];
-    a.step[i] = agent_step(model.joints[i], state.kinematics.q[i],
-                           damped_target_part(target_part + clearance_part, a.last_target_part[i], a.step_scale[i]),
-                           com_part, controller.period);
+    const double asked = damped_step(target_part + clearance_part, com_part, balance_first, a.last_asked_step[i], a.step_scale[i]);
+    a.step[i] = agent_step(model.joints[i], state.kinematics.q[i], asked, controller.period);
   }
   if (state.speed.active) state.speed.asked = a.step;
   step_holding_feet(model, controller.holds, controller.locked, controller.period, state.kinematics, state.holds, a.step);

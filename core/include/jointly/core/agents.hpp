@@ -59,8 +59,8 @@ struct AgentData {
   Eigen::VectorXd grad_target;   // d eps_target / d q_i
   Eigen::VectorXd grad_com;      // d eps_COM / d q_i
   Eigen::VectorXd step;          // Delta q_i of this cycle
-  Eigen::VectorXd step_scale;        // each agent's own damping of its pull to the target, in (0, 1]
-  Eigen::VectorXd last_target_part;  // and that pull in the last cycle (controller.hpp)
+  Eigen::VectorXd step_scale;       // each agent's own damping of its step, in (0, 1]
+  Eigen::VectorXd last_asked_step;  // and the step eq. 4 asked of it last cycle, undamped (controller.hpp)
 };
 
 AgentData make_agent_data(const Model& model);

@@ -61,18 +61,19 @@ void adapt_speed(const Controller& controller, CycleState& state);
 
 // Eq. 4 for every agent that is neither locked nor in a held leg, multiplied by the agent's speed
 // coefficient K_s,i (1 without speed control), with the clearance objective taking the part lambda
-// of the target's share (clearance.hpp; not multiplied by K_s,i: keeping clear is not slowed down,
-// and damped with the target's part below: near a body the two pull against each other and would
-// otherwise reverse every few cycles), bounded by its speed and position limits, with one difference: the target's share is min(1, D1 / D2) instead of gamma =
-// D1 / (D1 + D2) (both from the shared D1, D2), so that the COM objective acts only where the COM
-// is nearer the support edge than its centre; gamma's pull to the centre stalled low targets that
-// need the COM forward (tests/target_share_test.cpp). Each agent scales the target's part of its
-// step by its own step_scale: halved whenever that part turns against its sign of the last cycle,
-// grown back by 1.2 per cycle up to 1 otherwise (a gradient descent that overshoots its minimum
-// damps itself out, from what the agent knows of itself). Then the legs follow (step_holding_feet in
-// hold.hpp: a leg vetoes what it cannot follow). Leaves the frames current, and agents.step as
-// what every joint did; under speed control every agent's contribution dP/dq_i dq_i to the hand's
-// motion and whether a limit clamped its step.
+// of the target's share (clearance.hpp; not multiplied by K_s,i: keeping clear is not slowed down),
+// bounded by its speed and position limits, with one difference: the target's share is
+// min(1, D1 / D2) instead of gamma = D1 / (D1 + D2) (both from the shared D1, D2), so that the COM
+// objective acts only where the COM is nearer the support edge than its centre; gamma's pull to
+// the centre stalled low targets that need the COM forward (tests/target_share_test.cpp). Each
+// agent scales its step by its own step_scale: times 0.3 whenever the step eq. 4 asks of it turns
+// against the one it asked last cycle, grown back by 1.1 per cycle up to 1 otherwise (a gradient
+// descent that overshoots its minimum, or three objectives that balance each other with a step
+// that flips every cycle, damp themselves out, from what the agent knows of itself); the balance
+// part is left whole where the target's share is below 0.2. Then the legs follow
+// (step_holding_feet in hold.hpp: a leg vetoes what it cannot follow). Leaves the frames current,
+// and agents.step as what every joint did; under speed control every agent's contribution
+// dP/dq_i dq_i to the hand's motion and whether a limit clamped its step.
 void step(const Model& model, const Controller& controller, CycleState& state);
 
 // sense() then step().
