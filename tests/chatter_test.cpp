@@ -1,6 +1,7 @@
 // Smooth motion: an agent whose fixed gain overshoots its minimum damps itself out (a hand-made
-// pendulum), the locked-shoulder episode of issue 6 no longer oscillates, and the default gains on
-// the preset scenarios stay within the chatter measured when the damping came in.
+// pendulum), the locked-shoulder episode of issue 6 no longer oscillates, the default gains on
+// the preset scenarios stay within the chatter measured when the damping came in, and damping the
+// whole step (balance part included) calms the obstacle, trajectory and speed scenarios.
 #include "support/hinge_model.hpp"
 #include "support/hrp2_episodes.hpp"
 
@@ -77,6 +78,53 @@ TEST(Chatter, DefaultGainsOnThePresetScenarios) {
       EXPECT_LE(r.metrics.chatter_worst_joint, long_episode ? 4.5 : 21.0) << what;
     }
   }
+}
+
+TEST(Chatter, DampingTheWholeStepCalmsObstacleTrajectoryAndSpeedScenarios) {
+  // Near a body the target, clearance and balance parts of a knee's step cancel to a sum that
+  // flips every cycle; a waypoint switch makes the target's part jump against a balance part that
+  // holds the knee; a speed-controlled hand that stalls dithers. Damping only the target and
+  // clearance parts (issue 6's first fix) left, with the default gains, a mean chatter over the
+  // episodes of 3.50 / 3.61 on the obstacle scenarios (training / held out), 4.46 / 7.37 on the
+  // trajectory ones and 0.65 / 2.11 on the speed ones, and a worst joint of up to 110, 73 and 90
+  // reversals a second. Damping the whole step: measured 1.41 / 1.62, 3.39 / 5.38, 0.25 / 0.17,
+  // and worst joints up to 24.3, 43.6 and 9.3. The bounds below leave a margin over those, well
+  // under the old figures; every episode still ends as it did.
+  struct Bound {
+    const char* scenario;
+    int reached;  // as many as before the whole step was damped, or more
+    double mean_chatter, worst_joint;
+  };
+  const auto& h = testing::hrp2();
+  for (const Bound& b : {Bound{"hrp2_obstacles_train.json", 7, 1.8, 30.0}, Bound{"hrp2_obstacles_heldout.json", 8, 2.0, 22.0},
+                         Bound{"hrp2_trajectory_train.json", 10, 4.0, 28.0}, Bound{"hrp2_trajectory_heldout.json", 10, 6.0, 55.0},
+                         Bound{"hrp2_speed_train.json", 6, 0.5, 12.0}, Bound{"hrp2_speed_heldout.json", 6, 0.5, 4.0}}) {
+    const Evaluator evaluator(h.robot, load_scenario(std::string(JOINTLY_CONFIGS) + "/scenarios/" + b.scenario), FitnessKind::chatter);
+    const Evaluation e = evaluator.evaluate(h.robot.default_gains);
+    EXPECT_GE(e.reached, b.reached) << b.scenario;
+    EXPECT_EQ(e.collided, 0) << b.scenario;
+    EXPECT_LE(e.mean.chatter, b.mean_chatter) << b.scenario;
+    EXPECT_LE(e.largest.chatter_worst_joint, b.worst_joint) << b.scenario;
+  }
+}
+
+TEST(Chatter, ReachedSpeedControlledEpisodesMeetTheIssuesBounds) {
+  // Issue 6's goal, chatter <= 0.5 and <= 3 on the worst joint, holds in every reached episode of
+  // both speed scenarios (12 of 16, as before the whole step was damped; the misses, with and
+  // without RARM_JOINT3, are the two low targets, (0.25, -0.15, 0.05) and (0.2, -0.3, 0.1)).
+  const auto& h = testing::hrp2();
+  int reached = 0;
+  for (const char* name : {"hrp2_speed_train.json", "hrp2_speed_heldout.json"}) {
+    const Evaluator evaluator(h.robot, load_scenario(std::string(JOINTLY_CONFIGS) + "/scenarios/" + name), FitnessKind::chatter);
+    for (const EpisodeSpec& spec : evaluator.episodes()) {
+      const EpisodeResult r = evaluator.run(h.robot.default_gains, spec);
+      if (r.outcome != Outcome::reached) continue;
+      ++reached;
+      EXPECT_LE(r.metrics.chatter, 0.5) << name;
+      EXPECT_LE(r.metrics.chatter_worst_joint, 3.0) << name;
+    }
+  }
+  EXPECT_GE(reached, 12);
 }
 
 }  // namespace

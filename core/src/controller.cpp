@@ -71,7 +71,7 @@ constexpr double kBalanceFirstShare = 0.2;
 // balance part win, then lose as the scale grows back, a slower oscillation of its own. Only near
 // the support edge (target share below kBalanceFirstShare) is the balance part left whole.
 double damped_step(double pull, double balance, bool balance_first, double& last_asked, double& scale) {
-  constexpr double kTurnDamping = 0.3, kRegrowth = 1.1;
+  constexpr double kTurnDamping = 0.5, kRegrowth = 1.2;
   const double asked = pull + balance;
   scale = asked * last_asked < 0 ? scale * kTurnDamping : std::min(1.0, scale * kRegrowth);
   last_asked = asked;

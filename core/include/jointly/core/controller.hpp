@@ -66,8 +66,8 @@ void adapt_speed(const Controller& controller, CycleState& state);
 // min(1, D1 / D2) instead of gamma = D1 / (D1 + D2) (both from the shared D1, D2), so that the COM
 // objective acts only where the COM is nearer the support edge than its centre; gamma's pull to
 // the centre stalled low targets that need the COM forward (tests/target_share_test.cpp). Each
-// agent scales its step by its own step_scale: times 0.3 whenever the step eq. 4 asks of it turns
-// against the one it asked last cycle, grown back by 1.1 per cycle up to 1 otherwise (a gradient
+// agent scales its step by its own step_scale: halved whenever the step eq. 4 asks of it turns
+// against the one it asked last cycle, grown back by 1.2 per cycle up to 1 otherwise (a gradient
 // descent that overshoots its minimum, or three objectives that balance each other with a step
 // that flips every cycle, damp themselves out, from what the agent knows of itself); the balance
 // part is left whole where the target's share is below 0.2. Then the legs follow
