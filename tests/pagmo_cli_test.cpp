@@ -44,10 +44,13 @@ TEST_F(Pagmo, CmaesGetsTheGasBudgetAndTheSameBytesOnOneAndTwoThreads) {
   EXPECT_FALSE(fs::exists(dir / "one" / "checkpoint.json"));
   const json alpha = json::parse(slurp(dir / "one" / "alpha.json"));
   EXPECT_EQ(alpha["config"]["optimizer"]["algorithm"], "cmaes");
-  // Never worse than the default gains, which are in its first population.
+  // Never worse than the default gains, which are in its first population: as genes (log10 of
+  // the gains), whose round trip moves a gain by an ulp, and an episode's energy follows such a
+  // change by up to about 1e-5 of itself (a joint's step turning a cycle earlier or later).
   const CliResult defaults = run("compare default --scenario " + file("s.json", kScenario) + " --out " + (dir / "d.json").string());
   ASSERT_EQ(defaults.status, 0) << defaults.err;
-  EXPECT_LE(alpha["fitness"]["value"].get<double>(), json::parse(slurp(dir / "d.json"))["rows"][0]["fitness"]["energy"].get<double>());
+  const double default_energy = json::parse(slurp(dir / "d.json"))["rows"][0]["fitness"]["energy"].get<double>();
+  EXPECT_LE(alpha["fitness"]["value"].get<double>(), default_energy * (1 + 1e-4));
 }
 
 TEST_F(Pagmo, AFrontOfTimeAndEnergy) {

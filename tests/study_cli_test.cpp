@@ -95,6 +95,16 @@ TEST_F(Study, RunsTheGridAsEvolveWouldAndSummarisesIt) {
   EXPECT_NE(r.err.find("runs done"), std::string::npos) << r.err;  // the progress line
 }
 
+TEST_F(Study, AScenarioReplacesTheBasesForEveryRun) {
+  file("one_target.json", R"({"targets": [[0.3, -0.1, 0.6]], "max_cycles": 2000})");
+  const std::string config = study_config(std::string(R"({"base": )") + kBase + R"(, "fitness": ["energy"],
+      "seeds": [1], "scenario": "one_target.json"})");
+  const CliResult r = run("study --config " + config + " --out " + (dir / "s").string());
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto alpha = nlohmann::json::parse(slurp(dir / "s" / "energy-ga" / "seed-1" / "alpha.json"));
+  EXPECT_EQ(alpha["config"]["scenario"]["targets"], nlohmann::json::parse("[[0.3, -0.1, 0.6]]")) << alpha["config"];
+}
+
 TEST_F(Study, ResumeSkipsFinishedRunsAndEndsWithTheSameResults) {
   ASSERT_EQ(study("whole", "--threads 1").status, 0);
   // An interrupted study: time-ga seed 1 finished (its wall time marked, to see that it is not run

@@ -11,6 +11,8 @@
 //                  config's "optimizer" object, plus a "label" naming its groups (default "ga",
 //                  "nlopt-ALGORITHM" or "pagmo-ALGORITHM", with "-POLISH" when it polishes)
 //   "seeds": [1, 2, 3],                                  at least one, each once
+//   "scenario": "scenarios/hrp2_train.json",             optional: every run's scenario in
+//                                                        place of the base's
 //   "heldout": "scenarios/hrp2_heldout.json",            optional: judges every champion (the
 //                                                        scenario's own "heldout" otherwise)
 //   "output": "out/study", "threads": 2                  optional; --out and --threads override
@@ -160,29 +162,35 @@ Base read_base(const Json& json, const std::string& where, const std::string& di
   return {base, at, dir};
 }
 
-// The base with its scenario inlined and judged on `heldout` (a file, relative to `dir`); the
-// scenario then names the file relative to the base's directory, as a run config's inline
-// scenario does.
+// A file named in the study (relative to `dir`) as the base names its files: relative to the
+// base's directory.
+std::string named_from_base(const Base& base, const std::string& name, const std::string& dir) {
+  const fs::path file = relative_to(dir, name);
+  fs::path from_base = file.lexically_relative(fs::path(base.dir).lexically_normal());
+  if (from_base.empty()) from_base = fs::absolute(file);
+  return from_base.generic_string();
+}
+
+// The base with its scenario inlined and judged on `heldout` (a file, relative to `dir`).
 void judge_on(Base& base, const std::string& heldout, const std::string& dir) {
-  const fs::path file = relative_to(dir, heldout);
-  read_json_file(file.string());  // it must be there: the runs read it only once they have trained
+  read_json_file(relative_to(dir, heldout));  // it must be there: the runs read it only once they have trained
   Json& scenario = base.json["scenario"];
   if (scenario.is_string()) scenario = read_json_file(relative_to(base.dir, scenario.get<std::string>()));
   if (!scenario.is_object()) return;  // the base's own parse names it
-  fs::path from_base = file.lexically_relative(fs::path(base.dir).lexically_normal());
-  if (from_base.empty()) from_base = fs::absolute(file);
-  scenario["heldout"] = from_base.generic_string();
+  scenario["heldout"] = named_from_base(base, heldout, dir);
 }
 
 Study read_study(const std::string& path) {
   const Json json = read_json_file(path);
   const std::string dir = fs::path(path).parent_path().string();
-  require_object(json, path, {"base", "fitness", "optimizers", "seeds", "heldout", "output", "threads"});
+  require_object(json, path, {"base", "fitness", "optimizers", "seeds", "scenario", "heldout", "output", "threads"});
   Base base = read_base(json, path, dir);
   if (!base.json.is_object()) throw InputError(base.where + ": expected a run config (an object), got " + shown(base.json));
   const std::vector<FitnessKind> kinds = read_fitness_kinds(json, path);
   const std::vector<OptimizerChoice> optimizers = read_optimizers(json, path, base);
   const std::vector<std::uint64_t> seeds = read_seeds(json, path);
+  if (json.contains("scenario"))
+    base.json["scenario"] = named_from_base(base, text(json["scenario"], key_path(path, "scenario")), dir);
   if (json.contains("heldout")) judge_on(base, text(json["heldout"], key_path(path, "heldout")), dir);
   Study study;
   if (json.contains("output")) study.output = text(json["output"], key_path(path, "output"));
