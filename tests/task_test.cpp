@@ -6,6 +6,7 @@
 #include <jointly/fitness/metrics.hpp>
 #include <jointly/fitness/scenario.hpp>
 
+#include "support/expect_points.hpp"
 #include "support/hrp2_episodes.hpp"
 
 #include <gtest/gtest.h>
@@ -16,11 +17,8 @@
 namespace jointly {
 namespace {
 
+using testing::expect_near;
 using testing::hrp2;
-
-void expect_near(const Vec3& a, const Vec3& b, double tolerance = 1e-12) {
-  EXPECT_LT((a - b).norm(), tolerance) << "(" << a.transpose() << ") is not (" << b.transpose() << ")";
-}
 
 TEST(CurveSampling, PiecesAreTheLengthOverTheSpacingRoundedUp) {
   EXPECT_EQ(sample_count(0.0, 0.1), 1u);

@@ -5,6 +5,8 @@
 
 #include <jointly/core/error.hpp>
 
+#include "support/expect_points.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -40,7 +42,7 @@ const BodyShape& on_link(const std::vector<BodyShape>& shapes, const std::string
   throw std::runtime_error("no shape " + std::to_string(k) + " on " + link);
 }
 
-void expect_near(const Vec3& got, const Vec3& expected) { EXPECT_LT((got - expected).norm(), 1e-12) << got.transpose(); }
+using testing::expect_near;
 
 TEST(UrdfCollision, CylindersBecomeCapsulesAlongTheirAxisSpheresAndBoxesKeepTheirSizes) {
   const auto urdf = parse_urdf(kArm, "arm.urdf");

@@ -27,8 +27,6 @@ nlopt::algorithm local_algorithm(const std::string& name) {
   throw InputError("optimizer.polish: unknown NLopt polish algorithm '" + name + "' (bobyqa, sbplx)");
 }
 
-// A NaN fitness never counts as better, and anything counts as better than a NaN.
-bool better(double fitness, double than) { return !std::isnan(fitness) && (std::isnan(than) || fitness < than); }
 
 // What one NLopt run has seen so far. The objective below is its only writer; NLopt calls it
 // from the thread that called optimize(), one evaluation after another.
@@ -60,7 +58,7 @@ double objective(unsigned n, const double* x, double* /*grad: derivative-free*/,
     Evaluation evaluation = run.problem.evaluate(genes);
     ++run.evaluations;
     const double fitness = evaluation.fitness;
-    if (!run.have_best || better(fitness, run.best.evaluation.fitness)) {
+    if (!run.have_best || better_fitness(fitness, run.best.evaluation.fitness)) {
       run.best = {std::move(genes), std::move(evaluation)};
       run.have_best = true;
     }

@@ -64,8 +64,6 @@ std::string pagmo_message(const std::exception& e) {
   return m;
 }
 
-bool better(double fitness, double than) { return !std::isnan(fitness) && (std::isnan(than) || fitness < than); }
-
 std::size_t kind_index(FitnessKind kind) {
   return static_cast<std::size_t>(std::find(kFitnessKinds.begin(), kFitnessKinds.end(), kind) - kFitnessKinds.begin());
 }
@@ -110,7 +108,7 @@ struct PagmoRun {
 
   void keep(const Individual& i) {
     if (evaluations == 1) first = i;
-    if (!have_champion || better(i.evaluation.fitness, champion.evaluation.fitness)) {
+    if (!have_champion || better_fitness(i.evaluation.fitness, champion.evaluation.fitness)) {
       champion = i;
       have_champion = true;
     }

@@ -6,6 +6,7 @@
 #include <tbb/task_arena.h>
 
 #include <algorithm>
+#include <cmath>
 
 namespace jointly {
 
@@ -19,6 +20,8 @@ void parallel_for_each_index(std::size_t count, int threads, const std::function
                       tbb::simple_partitioner());
   });
 }
+
+bool better_fitness(double fitness, double than) { return !std::isnan(fitness) && (std::isnan(than) || fitness < than); }
 
 void sort_by_fitness(std::vector<Individual>& individuals) {
   std::stable_sort(individuals.begin(), individuals.end(), [](const Individual& a, const Individual& b) {

@@ -125,5 +125,7 @@ void evaluate_each(const P& problem, std::vector<Individual>& individuals, int t
 
 // Best (lowest fitness) first; ties keep their order.
 void sort_by_fitness(std::vector<Individual>& individuals);
+// Whether `fitness` beats `than` for a champion: a NaN never does, and anything beats a NaN.
+bool better_fitness(double fitness, double than);
 
 }  // namespace jointly
