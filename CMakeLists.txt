@@ -37,6 +37,11 @@ endif()
 if(JOINTLY_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
+  # Under AddressSanitizer Eigen stops trusting malloc's 16-byte alignment and frees through its
+  # own aligned scheme, while the system's libpagmo (built without it) allocates with plain
+  # malloc: a pagmo CMA-ES vector freed in our code read 8 bytes before its block. ASan's malloc
+  # aligns to 16 bytes as glibc's does, so the sanitized build keeps Eigen's usual assumption.
+  add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
 endif()
 add_compile_options(-Wall -Wextra -Wpedantic)
 
