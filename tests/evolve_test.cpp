@@ -54,11 +54,11 @@ TEST(Ga, ChampionNeverGetsWorseAndBeatsTheDefaultGains) {
   const double defaults = p.problem.evaluate(p.problem.genes(p.robot.default_gains)).fitness;
   EXPECT_LE(s.history.front().best, defaults);
   EXPECT_EQ(s.population.front().evaluation.reached, 2);
-  // Measured (with the target share min(1, D1/D2)): the default gains cost 263 J per episode, this
-  // run's champion 241 J after five generations. The threshold (250 J) leaves room for another
-  // libm, not for a broken GA.
-  EXPECT_GT(defaults, 255.0);
-  EXPECT_LT(ga.champion().evaluation.fitness, 250.0);
+  // Measured (since the held leg asks its carriers to keep off its limits): the default gains cost
+  // 231 J per episode, this run's champion 116 J after five generations. The thresholds leave room
+  // for another libm, not for a broken GA.
+  EXPECT_GT(defaults, 220.0);
+  EXPECT_LT(ga.champion().evaluation.fitness, 200.0);
   // The champion's recorded fitness is what its genes give.
   EXPECT_EQ(p.problem.evaluate(ga.champion().genes).fitness, ga.champion().evaluation.fitness);
 }

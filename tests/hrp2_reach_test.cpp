@@ -43,9 +43,16 @@ TEST(Hrp2Reach, ThePapersFloorTarget) {
   EXPECT_EQ(e.outcome, Outcome::reached) << outcome_name(e.outcome) << " at " << e.final_distance << " m";
   EXPECT_LT(e.final_distance, 0.01);
   // The hand really went down to the floor: it started 0.6 m above the target. On the way the
-  // left leg's limits shape the motion: it vetoes part of the hips' step, so the veto is exercised.
+  // left leg's limits shape the motion: a joint of it comes within the band where the leg asks
+  // its hip carriers to turn it away (hold.hpp, ask_carriers).
   EXPECT_GT(e.trace.front().target_distance, 0.5);
-  EXPECT_GT(e.vetoed_cycles, 0);
+  const Model& model = hrp2().robot.model;
+  double nearest_limit = 1;
+  for (const CycleRecord& r : e.trace)
+    for (int i = 0; i < model.size(); ++i)
+      if (model.joints[i].name.starts_with("LLEG"))
+        nearest_limit = std::min({nearest_limit, r.q[i] - model.joints[i].lower, model.joints[i].upper - r.q[i]});
+  EXPECT_LT(nearest_limit, kLegLimitBand);
   expect_valid_motion(e);
 }
 

@@ -33,6 +33,7 @@ void sense(const Model& model, const Controller& controller, const Vec3& target,
   agents_sense(model, state.kinematics, controller.hand, controller.support, target, controller.period, state.agents);
   sense_clearance(model, controller.collision, controller.clearance, state.kinematics, state.clearance);
   measure_holds(model, state.kinematics, controller.holds, state.holds);
+  ask_carriers(model, state.kinematics, controller.holds, controller.locked, state.holds);
 }
 
 namespace {
@@ -140,7 +141,8 @@ void step(const Model& model, const Controller& controller, CycleState& state) {
     const double target_part = -gamma * (1 - clear) * speed_gain[i] * controller.gains.alpha_target[i] * a.grad_target[i];
     const double com_part = -(1 - gamma) * speed_gain[i] * controller.gains.alpha_com[i] * a.grad_com[i];
     const double clearance_part = -clearance_weight * state.clearance.gradient[i];
-    const double asked = damped_step(target_part + clearance_part, com_part, balance_first, a.last_asked_step[i], a.step_scale[i]);
+    const double legs_request = state.speed.active ? 0.0 : state.holds.carrier_request[i];
+    const double asked = damped_step(target_part + clearance_part + legs_request, com_part, balance_first, a.last_asked_step[i], a.step_scale[i]);
     a.step[i] = agent_step(model.joints[i], state.kinematics.q[i], asked, controller.period);
   }
   if (state.speed.active) state.speed.asked = a.step;

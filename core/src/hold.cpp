@@ -308,7 +308,7 @@ Holds make_holds(const Model& model, std::vector<HoldModel> feet) {
 
 HoldsData make_holds_data(const Model& model) {
   const Eigen::VectorXd zero = Eigen::VectorXd::Zero(model.size());
-  return {{}, zero, zero, zero, zero, false};
+  return {{}, zero, zero, zero, zero, false, zero};
 }
 
 HoldError hold_error(const Model& model, const Data& data, const HoldModel& hold) {
@@ -318,6 +318,49 @@ HoldError hold_error(const Model& model, const Data& data, const HoldModel& hold
 void measure_holds(const Model& model, const Data& data, const Holds& holds, HoldsData& hd) {
   hd.errors.resize(holds.feet.size());
   for (std::size_t k = 0; k < holds.feet.size(); ++k) hd.errors[k] = hold_error(model, data, holds.feet[k]);
+}
+
+namespace {
+
+// The leg's wanted motion away from its limits (-kLegLimitRequest dphi/dq_leg, see ask_carriers), and
+// whether any is wanted.
+template <int LegCols>
+bool motion_off_limits(const Model& model, const Data& data, const FreeJoints& legs, JointStep<LegCols>& wanted) {
+  wanted = JointStep<LegCols>::Zero(legs.size);
+  for (int r = 0; r < legs.size; ++r) {
+    const JointModel& joint = model.joints[legs.index[r]];
+    const double q = data.q[legs.index[r]];
+    wanted[r] = kLegLimitRequest * (std::max(0.0, kLegLimitBand - (q - joint.lower)) -
+                                 std::max(0.0, kLegLimitBand - (joint.upper - q)));
+  }
+  return !wanted.isZero(0);
+}
+
+template <int LegCols, int HipCols>
+void ask_free_carriers(const Model& model, const Data& data, const HoldModel& hold, const FreeJoints& legs,
+                       const FreeJoints& hips, Eigen::VectorXd& request) {
+  JointStep<LegCols> wanted;
+  if (!motion_off_limits<LegCols>(model, data, legs, wanted)) return;
+  const LegResponse<LegCols, HipCols> response =
+      -pseudo_inverse_times(foot_jacobian<LegCols>(model, data, hold, legs), foot_jacobian<HipCols>(model, data, hold, hips));
+  const JointStep<HipCols> asked = response.transpose() * wanted;
+  for (int c = 0; c < hips.size; ++c) request[hips.index[c]] += asked[c];
+}
+
+}  // namespace
+
+void ask_carriers(const Model& model, const Data& data, const Holds& holds, const std::vector<char>& locked,
+                  HoldsData& hd) {
+  hd.carrier_request.setZero();
+  for (const HoldModel& hold : holds.feet) {
+    if (hold.hips.empty() || hold.leg.size() > kMaxLegJoints || hold.hips.size() > kMaxLegJoints) continue;
+    const FreeJoints legs = free_joints(hold.leg, locked), hips = free_joints(hold.hips, locked);
+    if (hips.size == 0 || legs.size == 0) continue;
+    if (legs.size == kFixed && hips.size <= kFixed)
+      ask_free_carriers<kFixed, kFixed>(model, data, hold, legs, hips, hd.carrier_request);
+    else
+      ask_free_carriers<Eigen::Dynamic, Eigen::Dynamic>(model, data, hold, legs, hips, hd.carrier_request);
+  }
 }
 
 namespace {

@@ -148,19 +148,24 @@ TEST_P(CycleAllocations, NoneIn1000Cycles) {
     step(robot.model, controller, state);
   };
   cycle();  // the first sense sizes the holds' error list, the first observe the recorder's last q
-  long vetoed = 0, repelled = 0;
+  long vetoed = 0, asked = 0, repelled = 0;
   EXPECT_EQ(allocations_during([&] {
               for (int k = 0; k < 1000; ++k) {
                 cycle();
                 vetoed += state.holds.vetoed;
+                asked += !state.holds.carrier_request.isZero(0);
                 repelled += state.clearance.priority > 0;
               }
             }),
             0);
-  // Not vacuous: the robot moved, and the held leg's veto (and with it the fallbacks) ran.
+  // Not vacuous: the robot moved; towards the floor the held leg asked its carriers to keep it
+  // off its limits, and with its knee locked it vetoed (and with the veto the fallbacks ran).
   EXPECT_GT((state.kinematics.q - q0).lpNorm<Eigen::Infinity>(), 0.05);
   if (c.name == "floor") {
-    EXPECT_GT(vetoed, 100);
+    EXPECT_GT(asked, 100);
+  }
+  if (c.name == "knee_locked") {
+    EXPECT_GT(vetoed, 100) << "vetoed " << vetoed;
   }
   if (c.self_collision || !c.obstacles.empty()) {
     EXPECT_GT(repelled, 10);  // the clearance objective acted, not only measured

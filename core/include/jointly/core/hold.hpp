@@ -84,12 +84,28 @@ struct HoldsData {
   Eigen::VectorXd q_before, cos_before, sin_before;  // where the cycle's step started
   Eigen::VectorXd wanted;  // the agents' step before a leg vetoed part of it
   bool vetoed = false;     // some leg could not follow the whole of the last step
+  // What the legs ask of their hip carriers this cycle to keep off their own limits (rad, per
+  // joint; 0 for every other joint): see ask_carriers.
+  Eigen::VectorXd carrier_request;
 };
 
 HoldsData make_holds_data(const Model& model);
 
 // Every foot's error for the current frames (part of sensing; `errors` is sized on the first call).
 void measure_holds(const Model& model, const Data& data, const Holds& holds, HoldsData& hd);
+
+// Part of sensing: each leg with a free joint within kLegLimitBand of a limit asks its free hip
+// carriers for the step that turns the hips away from what pins it, the gradient step
+// -kLegLimitRequest R^T dphi/dq_leg on phi = 1/2 sum_r max(0, kLegLimitBand - distance of free
+// leg joint r to its nearest limit)^2, taken through dq_leg = R dq_hip (fit_hip_step). The
+// carriers add it to their own step before they damp it (controller.hpp). Without it the veto only cancels the hips' step into a leg limit, no agent
+// learns of it, and the body bends into a stall with the leg's hip yaw and roll on their limits.
+// Local like the veto: the leg's own joints, the frame handed down to its hip, and the carriers'
+// columns of the foot's motion.
+inline constexpr double kLegLimitBand = 0.1;      // rad
+inline constexpr double kLegLimitRequest = 0.05;  // at most 5 mrad of wanted leg motion a cycle
+void ask_carriers(const Model& model, const Data& data, const Holds& holds, const std::vector<char>& locked,
+                  HoldsData& hd);
 
 struct HoldResult {
   bool converged = false;     // the foot is back in place (see restore_hold)
