@@ -141,6 +141,10 @@ void step(const Model& model, const Controller& controller, CycleState& state) {
     const double target_part = -gamma * (1 - clear) * speed_gain[i] * controller.gains.alpha_target[i] * a.grad_target[i];
     const double com_part = -(1 - gamma) * speed_gain[i] * controller.gains.alpha_com[i] * a.grad_com[i];
     const double clearance_part = -clearance_weight * state.clearance.gradient[i];
+    // The held legs' request to keep off their limits (hold.hpp, ask_carriers), for hip carriers.
+    // Not under hand speed control: there the hips' extra motion is a disturbance of the speed
+    // law (the hand's speed swung between 0.1 and 0.2 m/s every other cycle in a deep squat, with
+    // K_s,i multiplying the request or not), and every motion is the speed law's to pace.
     const double legs_request = state.speed.active ? 0.0 : state.holds.carrier_request[i];
     const double asked = damped_step(target_part + clearance_part + legs_request, com_part, balance_first, a.last_asked_step[i], a.step_scale[i]);
     a.step[i] = agent_step(model.joints[i], state.kinematics.q[i], asked, controller.period);
