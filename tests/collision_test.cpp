@@ -155,7 +155,9 @@ TEST_P(ShapePairs, DistanceAndWitnessPointsMatchFclWhereApart) {
     EXPECT_LT((p.on_first - f.on_first).norm(), witness_tolerance) << what;
     EXPECT_LT((p.on_second - f.on_second).norm(), witness_tolerance) << what;
     EXPECT_LT(off_surface(p.on_first, first), 1e-12) << what;
-    if (kind.second != ShapeKind::half_space) EXPECT_LT(off_surface(p.on_second, second), 1e-12) << what;
+    if (kind.second != ShapeKind::half_space) {
+      EXPECT_LT(off_surface(p.on_second, second), 1e-12) << what;
+    }
     EXPECT_NEAR((p.on_first - p.on_second).norm(), p.distance, kTolerance) << what;
     EXPECT_LT((p.normal - (p.on_first - p.on_second) / p.distance).norm(), 1e-9) << what;
   }
@@ -175,8 +177,9 @@ TEST_P(ShapePairs, OverlapIsNegativeExactlyWhereFclFindsContact) {
     EXPECT_EQ(p.distance < 0, overlap) << pair_name(kind) << " trial " << trial << " distance " << p.distance;
     (overlap ? overlapping : apart)++;
     // Against a half-space the depth is exact, and FCL computes it.
-    if (overlap && kind.second == ShapeKind::half_space)
+    if (overlap && kind.second == ShapeKind::half_space) {
       EXPECT_NEAR(-p.distance, depth, kTolerance) << pair_name(kind) << " trial " << trial;
+    }
   }
   EXPECT_GT(overlapping, 10) << pair_name(kind);
   EXPECT_GT(apart, 10) << pair_name(kind);
