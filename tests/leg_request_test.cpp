@@ -15,8 +15,6 @@
 namespace jointly {
 namespace {
 
-using testing::hrp2;
-
 // phi of the free joints of the held leg.
 double limit_potential(const Model& model, const Eigen::VectorXd& q, const HoldModel& hold, const std::vector<char>& locked) {
   double phi = 0;
@@ -31,7 +29,7 @@ double limit_potential(const Model& model, const Eigen::VectorXd& q, const HoldM
 
 // phi after the carriers moved by t * request and the leg closed the foot again.
 double potential_after(const Controller& c, const Eigen::VectorXd& q, const Eigen::VectorXd& request, double t) {
-  const Model& model = hrp2().robot.model;
+  const Model& model = testing::hrp2().robot.model;
   const HoldModel& hold = c.holds.feet.front();
   CycleState s = make_cycle_state(model, q + t * request);
   const HoldResult r = restore_hold(model, s.kinematics, hold, hold_error(model, s.kinematics, hold), c.locked, q, c.period);
@@ -42,15 +40,15 @@ double potential_after(const Controller& c, const Eigen::VectorXd& q, const Eige
 // Postures of an episode whose left hip comes near its limits (a low target with the right
 // shoulder's pitch locked), checked every 20 cycles; with no lock, and with a carrier locked.
 TEST(LegRequest, IsTheGradientStepOfTheLegsLimitPotentialThroughItsAnswer) {
-  const Model& model = hrp2().robot.model;
+  const Model& model = testing::hrp2().robot.model;
   const Vec3 target(0.223, -0.09, 0.258);
   int asked = 0;
   for (const std::vector<std::string>& failed : {std::vector<std::string>{"RARM_JOINT0"},
                                                  std::vector<std::string>{"RARM_JOINT0", "RLEG_JOINT0"}}) {
-    const std::vector<int> locked_joints = joint_indices(hrp2().robot, failed, "test");
-    const Controller c = stance_controller(hrp2().robot, hrp2().q0, hrp2().robot.default_gains, locked_joints);
+    const std::vector<int> locked_joints = joint_indices(testing::hrp2().robot, failed, "test");
+    const Controller c = stance_controller(testing::hrp2().robot, testing::hrp2().q0, testing::hrp2().robot.default_gains, locked_joints);
     const HoldModel& hold = c.holds.feet.front();
-    const Episode e = hrp2().reach(target, locked_joints);
+    const Episode e = testing::hrp2().reach(target, locked_joints);
     for (std::size_t k = 0; k < e.trace.size(); k += 20) {
       const Eigen::VectorXd& q = e.trace[k].q;
       CycleState s = make_cycle_state(model, q);

@@ -23,7 +23,7 @@ struct Hrp2Problem : testing::Hrp2GainProblem {
                         FitnessKind::time) {}
 };
 
-const Hrp2Problem& hrp2() {
+const Hrp2Problem& hrp2_problem() {
   static const Hrp2Problem p;
   return p;
 }
@@ -59,7 +59,7 @@ void expect_within_bounds(const GainProblem& problem, const Genes& genes) {
 class NloptGlobal : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(NloptGlobal, ReturnsTheBestIndividualItEvaluated) {
-  const Hrp2Problem& h = hrp2();
+  const Hrp2Problem& h = hrp2_problem();
   NloptSettings settings;
   settings.algorithm = GetParam();
   settings.evaluations = 40;
@@ -80,7 +80,7 @@ TEST_P(NloptGlobal, ReturnsTheBestIndividualItEvaluated) {
 }
 
 TEST_P(NloptGlobal, SameSeedSameGenes) {
-  const Hrp2Problem& h = hrp2();
+  const Hrp2Problem& h = hrp2_problem();
   NloptSettings settings;
   settings.algorithm = GetParam();
   settings.evaluations = 15;
@@ -95,7 +95,7 @@ INSTANTIATE_TEST_SUITE_P(Algorithms, NloptGlobal, ::testing::Values("esch", "crs
                          [](const ::testing::TestParamInfo<std::string>& info) { return info.param; });
 
 TEST(NloptPolish, NeverWorseThanTheChampion) {
-  const Hrp2Problem& h = hrp2();
+  const Hrp2Problem& h = hrp2_problem();
   const Individual champion{h.default_genes, h.problem.evaluate(h.default_genes)};
   for (const std::string algorithm : {"bobyqa", "sbplx"}) {
     SCOPED_TRACE(algorithm);
@@ -111,7 +111,7 @@ TEST(NloptPolish, NeverWorseThanTheChampion) {
 }
 
 TEST(NloptPolish, NoBudgetReturnsTheChampion) {
-  const Hrp2Problem& h = hrp2();
+  const Hrp2Problem& h = hrp2_problem();
   Individual champion{h.default_genes, {}};
   champion.evaluation.fitness = 123.0;  // not evaluated again
   const Individual same = nlopt_polish(h.problem, champion, "bobyqa", 0);
@@ -132,7 +132,7 @@ std::string input_error(F&& f) {
 }
 
 TEST(NloptInput, UnknownAlgorithmIsAnInputErrorNamingIt) {
-  const Hrp2Problem& h = hrp2();
+  const Hrp2Problem& h = hrp2_problem();
   NloptSettings settings;
   settings.algorithm = "simplex-ish";
   const std::string global = input_error([&] { nlopt_minimize(h.problem, settings, 1, h.default_genes); });
@@ -146,7 +146,7 @@ TEST(NloptInput, UnknownAlgorithmIsAnInputErrorNamingIt) {
 }
 
 TEST(NloptInput, NoBudgetIsAnInputError) {
-  const Hrp2Problem& h = hrp2();
+  const Hrp2Problem& h = hrp2_problem();
   NloptSettings settings;
   settings.evaluations = 0;
   const std::string message = input_error([&] { nlopt_minimize(h.problem, settings, 1, h.default_genes); });
@@ -154,7 +154,7 @@ TEST(NloptInput, NoBudgetIsAnInputError) {
 }
 
 TEST(NloptInput, Crs2PopulationBelowDimensionPlusOneIsAnInputError) {
-  const Hrp2Problem& h = hrp2();
+  const Hrp2Problem& h = hrp2_problem();
   NloptSettings settings;
   settings.algorithm = "crs2";
   settings.population = 8;
@@ -166,7 +166,7 @@ TEST(NloptInput, Crs2PopulationBelowDimensionPlusOneIsAnInputError) {
 // An exception from the progress callback (e.g. a user's cancel) comes out as it was thrown,
 // not as NLopt's generic failure.
 TEST(NloptInput, CallbackExceptionPropagatesUnchanged) {
-  const Hrp2Problem& h = hrp2();
+  const Hrp2Problem& h = hrp2_problem();
   NloptSettings settings;
   settings.evaluations = 10;
   struct Cancelled : std::runtime_error {
