@@ -54,8 +54,11 @@ TEST(LegRequest, IsTheGradientStepOfTheLegsLimitPotentialThroughItsAnswer) {
       CycleState s = make_cycle_state(model, q);
       sense(model, c, target, s);
       const Eigen::VectorXd& request = s.holds.carrier_request;
-      for (int i = 0; i < model.size(); ++i)
-        if (!c.holds.carries_hips[i] || c.locked[i]) ASSERT_EQ(request[i], 0.0) << model.joints[i].name;
+      for (int i = 0; i < model.size(); ++i) {
+        if (!c.holds.carries_hips[i] || c.locked[i]) {
+          ASSERT_EQ(request[i], 0.0) << model.joints[i].name;
+        }
+      }
       if (limit_potential(model, q, hold, c.locked) == 0) {
         EXPECT_TRUE(request.isZero(0)) << "cycle " << k;
         continue;
