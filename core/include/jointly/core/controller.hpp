@@ -70,9 +70,10 @@ void adapt_speed(const Controller& controller, CycleState& state);
 // against the one it asked last cycle, grown back by 1.2 per cycle up to 1 otherwise (a gradient
 // descent that overshoots its minimum, or three objectives that balance each other with a step
 // that flips every cycle, damp themselves out, from what the agent knows of itself); the balance
-// part is left whole where the target's share is below 0.2. A hip carrier adds to its step what the held legs ask of
-// it to keep off their limits (ask_carriers in hold.hpp; not under hand speed control). Then the legs follow
-// (step_holding_feet in hold.hpp: a leg vetoes what it cannot follow). Leaves the frames current,
+// part is left whole where the target's share is below 0.2. A hip carrier adds to its step what
+// the held legs ask of it to keep off their limits (ask_carriers in hold.hpp; not under hand
+// speed control). Then the legs follow (step_holding_feet in hold.hpp: a leg vetoes what it
+// cannot follow). Leaves the frames current,
 // and agents.step as what every joint did; under speed control every agent's contribution
 // dP/dq_i dq_i to the hand's motion and whether a limit clamped its step.
 void step(const Model& model, const Controller& controller, CycleState& state);

@@ -98,8 +98,9 @@ void measure_holds(const Model& model, const Data& data, const Holds& holds, Hol
 // carriers for the step that turns the hips away from what pins it, the gradient step
 // -kLegLimitRequest R^T dphi/dq_leg on phi = 1/2 sum_r max(0, kLegLimitBand - distance of free
 // leg joint r to its nearest limit)^2, taken through dq_leg = R dq_hip (fit_hip_step). The
-// carriers add it to their own step before they damp it (controller.hpp). Without it the veto only cancels the hips' step into a leg limit, no agent
-// learns of it, and the body bends into a stall with the leg's hip yaw and roll on their limits.
+// carriers add it to their own step before they damp it (controller.hpp). Without it the veto
+// only cancels the hips' step into a leg limit, no agent learns of it, and the body bends into a
+// stall with the leg's hip yaw and roll on their limits.
 // Local like the veto: the leg's own joints, the frame handed down to its hip, and the carriers'
 // columns of the foot's motion.
 inline constexpr double kLegLimitBand = 0.1;      // rad
