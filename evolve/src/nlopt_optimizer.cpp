@@ -27,7 +27,6 @@ nlopt::algorithm local_algorithm(const std::string& name) {
   throw InputError("optimizer.polish: unknown NLopt polish algorithm '" + name + "' (bobyqa, sbplx)");
 }
 
-
 // What one NLopt run has seen so far. The objective below is its only writer; NLopt calls it
 // from the thread that called optimize(), one evaluation after another.
 struct Run {
