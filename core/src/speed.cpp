@@ -96,9 +96,11 @@ double speed_share(const Vec3& hand_velocity, const Vec3& contribution, double p
 
 SpeedSignal speed_signal(const Vec3& hand_velocity, double desired, double period) {
   const double measured = hand_velocity.norm();
+  const double log_ratio = log_speed_ratio(measured, desired);
   return {measured,
           measured < kStill ? Vec3::Zero() : Vec3(hand_velocity / (measured * measured * period)),
-          log_speed_ratio(measured, desired)};
+          log_ratio,
+          scaled_gain(1, kDistributedRate * log_ratio)};
 }
 
 double central_speed_gain(double gain, const SpeedSignal& signal, bool may_raise) {
@@ -110,8 +112,11 @@ double agent_speed_gain(double gain, const Vec3& contribution, bool limited, con
   // No direction when the hand does not move: no agent can tell its share.
   const double weight = std::clamp(contribution.dot(signal.per_contribution) / kFullShare, 0.0, 1.0);
   if (weight == 0) return gain;
-  const double log_step = kDistributedRate * signal.log_ratio * weight;
-  return scaled_gain(gain, limited ? std::min(log_step, 0.0) : log_step);
+  if (limited && signal.log_ratio > 0) return std::clamp(gain, kMinSpeedGain, kMaxSpeedGain);
+  // The agents that carry a full share all take the same factor, worked out once (an exp per
+  // agent was a third of the law's cost).
+  if (weight == 1) return std::clamp(gain * signal.full_share_factor, kMinSpeedGain, kMaxSpeedGain);
+  return scaled_gain(gain, kDistributedRate * signal.log_ratio * weight);
 }
 
 bool hand_can_speed_up(const SpeedData& speed, const SpeedSignal& signal) {
