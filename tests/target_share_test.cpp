@@ -1,5 +1,5 @@
-// The target's share of an agent's step (controller.cpp, target_share): min(1, D1 / D2) in place
-// of eq. 4's D1 / (D1 + D2). Checked on every agent, with the support polygon of the stance but no
+// The target's share of an agent's step (controller.cpp, target_share): min(1, D1 / (z D2)) in
+// place of eq. 4's D1 / (D1 + D2), z the shared balance zone (1 until the hand stalls). Checked on every agent, with the support polygon of the stance but no
 // held foot (the hold reshapes the hips' step: hold_test's business), against eq. 4 written out
 // here from the sensed gradients and the support geometry of the COM, with the clearance objective
 // taking its part lambda of the target's share where HRP-2's bodies come near each other
@@ -16,12 +16,13 @@
 namespace jointly {
 namespace {
 
-TEST(TargetShare, StepsBlendTheObjectivesByMinOfOneAndD1OverD2) {
+TEST(TargetShare, StepsBlendTheObjectivesByMinOfOneAndD1OverZoneTimesD2) {
   const Robot robot = load_robot("hrp2");
   const Model& model = robot.model;
   Controller controller = stance_controller(robot, posture(robot, "half-sitting"), robot.default_gains);
   controller.holds = make_holds(model, {});
   std::mt19937 rng{20261214};
+  std::mt19937 zone_rng{20261215};  // apart, so that the postures and obstacles stay as they were
   int blended = 0, target_only = 0, keeping_clear = 0;
   for (int trial = 0; trial < 200; ++trial) {
     // Postures between half-sitting and a random one: the COM anywhere from the centre to outside.
@@ -31,8 +32,12 @@ TEST(TargetShare, StepsBlendTheObjectivesByMinOfOneAndD1OverD2) {
     // Every other trial, an obstacle 2 to 4 cm from the hand's shape: lambda > 0.
     if (trial % 2) state.clearance.obstacles = {sphere(world_point(model, state.kinematics, controller.hand) + Vec3(0, 0, 0.1), 0.035)};
     sense(model, controller, Vec3(0.4, -0.3, 0.6), state);
+    // Half the trials with the zone of a stalled hand (a first cycle's approach speed is
+    // infinite, so step() narrows it no further).
+    const double zone = trial % 4 < 2 ? 1.0 : std::uniform_real_distribution<double>(kNarrowestBalanceZone, 1.0)(zone_rng);
+    state.agents.shared.balance_zone = zone;
     const SupportGeometry g = support_geometry(controller.support, state.agents.shared.com.head<2>());
-    const double share = g.edge_distance <= 0 ? 0.0 : std::min(1.0, g.edge_distance / g.centre_distance);
+    const double share = g.edge_distance <= 0 ? 0.0 : std::min(1.0, g.edge_distance / (zone * g.centre_distance));
     const AgentData before = state.agents;
     const ClearanceData clearance = state.clearance;
     const double lambda = clearance.priority;

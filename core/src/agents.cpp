@@ -1,11 +1,28 @@
 #include <jointly/core/agents.hpp>
 
+#include <cmath>
+#include <limits>
+
 namespace jointly {
 namespace {
 
 // Below this, a distance is treated as zero: the gradient of a distance is undefined at its
 // minimum, and the agent has nothing left to do.
 constexpr double kZeroDistance = 1e-12;
+
+// The approach speed's moving average (SharedState), before the shared state takes this cycle's
+// target and distance; on a first cycle the memory starts afresh.
+void track_approach(const Vec3& target, double target_distance, double period, AgentData& agents) {
+  SharedState& s = agents.shared;
+  if (!agents.shared_before) {
+    s.approach_speed = std::numeric_limits<double>::infinity();
+    s.balance_zone = 1;
+    return;
+  }
+  if (target != s.target) return;  // a waypoint passed: its distance says nothing of progress
+  const double speed = (s.target_distance - target_distance) / period;
+  s.approach_speed = std::isinf(s.approach_speed) ? speed : s.approach_speed + (speed - s.approach_speed) / kApproachCycles;
+}
 
 Subtree own_body(const BodyMass& body, bool has_hand, const Vec3& hand_point) {
   return {has_hand, has_hand ? hand_point : Vec3::Zero(), body.mass, body.mass * body.com};
@@ -57,15 +74,17 @@ void backward_sweep(const Model& model, const Data& data, const BodyPoint& hand,
 void share(const Model& model, const SupportPolygon& support, const Vec3& target, double period, AgentData& agents) {
   SharedState& s = agents.shared;
   const Subtree& all = agents.root;
-  s.target = target;
   const Vec3 hand = model.world_from_root.act(all.hand);
+  const double target_distance = (hand - target).norm();
   s.hand_velocity_known = agents.shared_before;
   s.hand_velocity = s.hand_velocity_known ? Vec3((hand - s.hand) / period) : Vec3::Zero();
+  track_approach(target, target_distance, period, agents);
   agents.shared_before = true;
+  s.target = target;
   s.hand = hand;
   s.total_mass = all.mass;
   s.com = model.world_from_root.act(all.first_moment / all.mass);
-  s.target_distance = (s.hand - target).norm();
+  s.target_distance = target_distance;
   s.balance = !support.empty();
   if (!s.balance) return;
   s.support_centre = support.centre;

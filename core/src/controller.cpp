@@ -47,11 +47,26 @@ double agent_step(const JointModel& joint, double q, double asked, double period
 // The target's share of the step. Eq. 4's gamma = D1 / (D1 + D2) gives the COM objective half
 // the step already where the COM is as far from the edge as from the centre, and its pull to the
 // centre balances the target's pull short of targets that need the COM forward (the low ones).
-// Here the COM objective only takes over once the COM is nearer the edge than the centre:
-// min(1, D1 / D2), still 0 on the edge and outside, and above gamma everywhere inside.
-double target_share(const SupportGeometry& g) {
+// Here the COM objective only takes over once the COM is nearer the edge than `zone` times the
+// centre: min(1, D1 / (zone D2)), still 0 on the edge and outside, and above gamma everywhere
+// inside for zone <= 1.
+double target_share(const SupportGeometry& g, double zone) {
   if (g.edge_distance <= 0) return 0.0;
-  return g.edge_distance >= g.centre_distance ? 1.0 : g.edge_distance / g.centre_distance;
+  const double width = zone * g.centre_distance;
+  return g.edge_distance >= width ? 1.0 : g.edge_distance / width;
+}
+
+// The balance zone's narrowing (controller.hpp). Where the hand stalls with the COM still well
+// inside (the target's and the COM objective's
+// pulls in balance, or a joint that could help held on its limit by the COM's pull), the target
+// takes a larger share of the COM's room, but only then: a zone narrowed from the start reached
+// more under failures (jointly tolerance, k = 8: 93.3 -> 95.3 % with 0.35) and made the agents
+// chatter 33 % more round obstacles. It never widens back within an episode, so that it cannot
+// cycle with the stall it answers.
+void narrow_balance_zone(const SpeedData& speed, SharedState& shared) {
+  const bool asked_to_move = !speed.active || speed.desired > kStallSpeed;
+  if (shared.approach_speed < kStallSpeed && asked_to_move)
+    shared.balance_zone = std::max(kNarrowestBalanceZone, shared.balance_zone * kZoneNarrowing);
 }
 
 // Below this target share (the COM within a fifth of its distance to the centre from the edge)
@@ -126,7 +141,8 @@ void adapt_speed(const Controller& controller, CycleState& state) {
 
 void step(const Model& model, const Controller& controller, CycleState& state) {
   AgentData& a = state.agents;
-  const double gamma = a.shared.balance ? target_share(a.shared.support) : 1.0;
+  narrow_balance_zone(state.speed, a.shared);
+  const double gamma = a.shared.balance ? target_share(a.shared.support, a.shared.balance_zone) : 1.0;
   const Eigen::VectorXd& speed_gain = state.speed.gain;
   const double clear = state.clearance.priority;
   const double clearance_weight = gamma * clear * controller.clearance.gain;

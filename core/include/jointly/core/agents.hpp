@@ -47,7 +47,17 @@ struct SharedState {
   bool balance = false;        // whether there is a support polygon to stay in
   Vec3 hand_velocity = Vec3::Zero();  // m/s, the hand's motion over the last step
   bool hand_velocity_known = false;   // false on the first cycle: no step measured yet
+  // m/s: how fast the hand has lately been closing on the target, a moving average over about
+  // kApproachCycles cycles of the target distance's decrease (a new target does not count).
+  double approach_speed = 0;
+  // The balance zone's width as a share of D2, in (0, 1]: the COM objective acts where
+  // D1 < balance_zone D2 (controller.hpp). Starts at 1 and narrows while the hand stalls; a first
+  // cycle (shared_before false) puts it back.
+  double balance_zone = 1;
 };
+
+// The approach speed's averaging window, in cycles.
+inline constexpr double kApproachCycles = 40;
 
 struct AgentData {
   std::vector<Subtree> subtree;  // subtree[i]: what agent i knows of the bodies beyond its joint

@@ -59,13 +59,21 @@ void sense(const Model& model, const Controller& controller, const Vec3& target,
 // Also says whether the desired speed is out of reach (state.speed.saturated).
 void adapt_speed(const Controller& controller, CycleState& state);
 
+// The balance zone (SharedState::balance_zone) narrows by kZoneNarrowing a cycle, down to
+// kNarrowestBalanceZone, in every cycle whose approach speed is below kStallSpeed, unless hand
+// speed control asks for kStallSpeed or less (a minimum-jerk start).
+inline constexpr double kStallSpeed = 0.002;  // m/s; an episode stalls below 1 mm in 200 cycles (1 s)
+inline constexpr double kZoneNarrowing = 0.95;
+inline constexpr double kNarrowestBalanceZone = 0.2;
+
 // Eq. 4 for every agent that is neither locked nor in a held leg, multiplied by the agent's speed
 // coefficient K_s,i (1 without speed control), with the clearance objective taking the part lambda
 // of the target's share (clearance.hpp; not multiplied by K_s,i: keeping clear is not slowed down),
 // bounded by its speed and position limits, with one difference: the target's share is
-// min(1, D1 / D2) instead of gamma = D1 / (D1 + D2) (both from the shared D1, D2), so that the COM
-// objective acts only where the COM is nearer the support edge than its centre; gamma's pull to
-// the centre stalled low targets that need the COM forward (tests/target_share_test.cpp). Each
+// min(1, D1 / (z D2)) instead of gamma = D1 / (D1 + D2) (from the shared D1, D2 and balance zone
+// z), so that the COM objective acts only where the COM is nearer the support edge than z times
+// its centre; gamma's pull to the centre stalled low targets that need the COM forward
+// (tests/target_share_test.cpp), and z < 1 lets a stalled hand use more of the COM's room. Each
 // agent scales its step by its own step_scale: halved whenever the step eq. 4 asks of it turns
 // against the one it asked last cycle, grown back by 1.2 per cycle up to 1 otherwise (a gradient
 // descent that overshoots its minimum, or three objectives that balance each other with a step

@@ -1,0 +1,87 @@
+// The balance zone (controller.hpp, SharedState::balance_zone): the approach speed every agent
+// reads is the moving average of the shared target distance's decrease, recomputed here from the
+// distances an episode hands its observer; the zone narrows in exactly the cycles after one whose
+// approach speed was below kStallSpeed, by kZoneNarrowing down to kNarrowestBalanceZone; a hand
+// that never stalls keeps the zone at 1 (so eq. 4 blends as before); and where it narrows, the
+// targets that stalled with the zone at 1 are reached on a held foot, inside the support polygon.
+#include <jointly/core/controller.hpp>
+
+#include "support/hrp2_episodes.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+
+namespace jointly {
+namespace {
+
+// The period of the episodes' controller (stance_controller's default).
+const double kEpisodePeriod = Controller{}.period;
+
+struct ZoneSample {
+  double target_distance = 0;
+  double approach_speed = 0;
+  double balance_zone = 0;
+};
+
+std::vector<ZoneSample> watch(const Vec3& target, const std::vector<std::string>& failed, Episode& episode) {
+  std::vector<ZoneSample> samples;
+  const auto observe = [&samples](const CycleState& s) {
+    samples.push_back({s.agents.shared.target_distance, s.agents.shared.approach_speed, s.agents.shared.balance_zone});
+  };
+  episode = testing::hrp2().reach(point_task(target), joint_indices(testing::hrp2().robot, failed, "test"), observe);
+  return samples;
+}
+
+// The zone every cycle, and the approach speed the cycle before narrowed it, against the rule.
+void expect_rule_followed(const std::vector<ZoneSample>& samples, double period) {
+  ASSERT_GE(samples.size(), 2u);
+  EXPECT_TRUE(std::isinf(samples[0].approach_speed));
+  EXPECT_EQ(samples[0].balance_zone, 1.0);
+  double approach = (samples[0].target_distance - samples[1].target_distance) / period;
+  for (std::size_t k = 1; k < samples.size(); ++k) {
+    if (k > 1) approach += ((samples[k - 1].target_distance - samples[k].target_distance) / period - approach) / kApproachCycles;
+    ASSERT_NEAR(samples[k].approach_speed, approach, 1e-9 * std::max(1.0, std::abs(approach))) << "cycle " << k;
+    const double before = samples[k - 1].balance_zone;
+    const double expected = samples[k - 1].approach_speed < kStallSpeed ? std::max(kNarrowestBalanceZone, before * kZoneNarrowing) : before;
+    ASSERT_EQ(samples[k].balance_zone, expected) << "cycle " << k;
+  }
+}
+
+TEST(BalanceZone, StaysWholeWhileTheHandClosesOnItsTarget) {
+  Episode e;
+  const std::vector<ZoneSample> samples = watch(Vec3(0.25, -0.15, 0.05), {}, e);
+  EXPECT_EQ(e.outcome, Outcome::reached);
+  expect_rule_followed(samples, kEpisodePeriod);
+  for (const ZoneSample& s : samples) ASSERT_EQ(s.balance_zone, 1.0);
+}
+
+// Two trials of `jointly tolerance` (seed 1; both targets oracle-certified) that stalled 1.1 and
+// 1.25 cm short with the zone fixed at 1: five and twelve locked joints.
+TEST(BalanceZone, NarrowsOnlyInAStallAndThenTheTargetIsReached) {
+  struct Trial {
+    Vec3 target;
+    std::vector<std::string> failed;
+  };
+  const Trial trials[] = {
+      {{0.181474107, -0.1992892456, 0.5047339946}, {"RLEG_JOINT3", "RLEG_JOINT2", "RLEG_JOINT0", "LARM_JOINT5", "RARM_JOINT5"}},
+      {{0.2953909402, -0.05973764261, 0.4960861885},
+       {"RLEG_JOINT4", "RLEG_JOINT3", "RLEG_JOINT0", "HEAD_JOINT1", "LARM_JOINT0", "LARM_JOINT1", "LARM_JOINT3",
+        "LARM_JOINT6", "RARM_JOINT0", "RARM_JOINT1", "RARM_JOINT4", "RARM_JOINT6"}},
+  };
+  for (const Trial& t : trials) {
+    Episode e;
+    const std::vector<ZoneSample> samples = watch(t.target, t.failed, e);
+    const std::string what = std::to_string(t.failed.size()) + " locked";
+    expect_rule_followed(samples, kEpisodePeriod);
+    EXPECT_LT(samples.back().balance_zone, 1.0) << what;  // not vacuous: the hand did stall
+    EXPECT_EQ(e.outcome, Outcome::reached) << what;
+    EXPECT_GT(e.min_support_margin, 0.0) << what;
+    EXPECT_LT(e.max_foot_slip, 1e-3) << what;
+    EXPECT_LT(e.max_foot_tilt, 0.01) << what;
+  }
+}
+
+}  // namespace
+}  // namespace jointly
