@@ -1,7 +1,8 @@
 // The balance zone (controller.hpp, SharedState::balance_zone): the approach speed every agent
 // reads is the moving average of the shared target distance's decrease, recomputed here from the
 // distances an episode hands its observer; the zone narrows in exactly the cycles after one whose
-// approach speed was below kStallSpeed, by kZoneNarrowing down to kNarrowestBalanceZone; a hand
+// approach speed was below kStallSpeed with no body within the clearance zone (no speed control
+// here), by kZoneNarrowing down to kNarrowestBalanceZone; a hand
 // that never stalls keeps the zone at 1 (so eq. 4 blends as before); and where it narrows, the
 // targets that stalled with the zone at 1 are reached on a held foot, inside the support polygon.
 #include <jointly/core/controller.hpp>
@@ -23,12 +24,14 @@ struct ZoneSample {
   double target_distance = 0;
   double approach_speed = 0;
   double balance_zone = 0;
+  bool slowed_by_clearance = false;
 };
 
 std::vector<ZoneSample> watch(const Vec3& target, const std::vector<std::string>& failed, Episode& episode) {
   std::vector<ZoneSample> samples;
   const auto observe = [&samples](const CycleState& s) {
-    samples.push_back({s.agents.shared.target_distance, s.agents.shared.approach_speed, s.agents.shared.balance_zone});
+    const SharedState& shared = s.agents.shared;
+    samples.push_back({shared.target_distance, shared.approach_speed, shared.balance_zone, s.clearance.priority > 0});
   };
   episode = testing::hrp2().reach(point_task(target), joint_indices(testing::hrp2().robot, failed, "test"), observe);
   return samples;
@@ -44,7 +47,8 @@ void expect_rule_followed(const std::vector<ZoneSample>& samples, double period)
     if (k > 1) approach += ((samples[k - 1].target_distance - samples[k].target_distance) / period - approach) / kApproachCycles;
     ASSERT_NEAR(samples[k].approach_speed, approach, 1e-9 * std::max(1.0, std::abs(approach))) << "cycle " << k;
     const double before = samples[k - 1].balance_zone;
-    const double expected = samples[k - 1].approach_speed < kStallSpeed ? std::max(kNarrowestBalanceZone, before * kZoneNarrowing) : before;
+    const bool stalled = samples[k - 1].approach_speed < kStallSpeed && !samples[k - 1].slowed_by_clearance;
+    const double expected = stalled ? std::max(kNarrowestBalanceZone, before * kZoneNarrowing) : before;
     ASSERT_EQ(samples[k].balance_zone, expected) << "cycle " << k;
   }
 }

@@ -61,11 +61,13 @@ double target_share(const SupportGeometry& g, double zone) {
 // pulls in balance, or a joint that could help held on its limit by the COM's pull), the target
 // takes a larger share of the COM's room, but only then: a zone narrowed from the start reached
 // more under failures (jointly tolerance, k = 8: 93.3 -> 95.3 % with 0.35) and made the agents
-// chatter 33 % more round obstacles. It never widens back within an episode, so that it cannot
-// cycle with the stall it answers.
-void narrow_balance_zone(const SpeedData& speed, SharedState& shared) {
-  const bool asked_to_move = !speed.active || speed.desired > kStallSpeed;
-  if (shared.approach_speed < kStallSpeed && asked_to_move)
+// chatter 33 % more round obstacles. Where the hand is paced (by the speed law, or slowed by
+// the clearance objective) a slow hand is no stall, and narrowing there only added chatter (the
+// obstacle training scenario's mean 1.43 -> 1.61) and energy (speed training 197 -> 237 J). The
+// zone never widens back within an episode, so that it cannot cycle with the stall it answers.
+void narrow_balance_zone(const CycleState& state, SharedState& shared) {
+  const bool paced = state.speed.active || state.clearance.priority > 0;
+  if (shared.approach_speed < kStallSpeed && !paced)
     shared.balance_zone = std::max(kNarrowestBalanceZone, shared.balance_zone * kZoneNarrowing);
 }
 
@@ -141,7 +143,7 @@ void adapt_speed(const Controller& controller, CycleState& state) {
 
 void step(const Model& model, const Controller& controller, CycleState& state) {
   AgentData& a = state.agents;
-  narrow_balance_zone(state.speed, a.shared);
+  narrow_balance_zone(state, a.shared);
   const double gamma = a.shared.balance ? target_share(a.shared.support, a.shared.balance_zone) : 1.0;
   const Eigen::VectorXd& speed_gain = state.speed.gain;
   const double clear = state.clearance.priority;

@@ -60,8 +60,9 @@ void sense(const Model& model, const Controller& controller, const Vec3& target,
 void adapt_speed(const Controller& controller, CycleState& state);
 
 // The balance zone (SharedState::balance_zone) narrows by kZoneNarrowing a cycle, down to
-// kNarrowestBalanceZone, in every cycle whose approach speed is below kStallSpeed, unless hand
-// speed control asks for kStallSpeed or less (a minimum-jerk start).
+// kNarrowestBalanceZone, in every cycle whose approach speed is below kStallSpeed, unless
+// something slows the hand on purpose: hand speed control, or a body or obstacle within the
+// clearance objective's zone (lambda > 0).
 inline constexpr double kStallSpeed = 0.002;  // m/s; an episode stalls below 1 mm in 200 cycles (1 s)
 inline constexpr double kZoneNarrowing = 0.95;
 inline constexpr double kNarrowestBalanceZone = 0.2;
