@@ -19,6 +19,11 @@ gtest_discover_tests(jointly_tests DISCOVERY_TIMEOUT 60)
 # The test programs link the libraries' machine code without link-time optimisation (the objects
 # carry both): LTO speeds up the cycle the benchmarks measure, and only lengthens the test links.
 set_target_properties(jointly_tests PROPERTIES INTERPROCEDURAL_OPTIMIZATION OFF)
+# The test files compile in batches of 8 (a unity build) in every build: most of a test file's
+# compile time is parsing GoogleTest, Eigen and nlohmann_json again, and the test program was the
+# larger part of a fresh build. Names in a file's anonymous namespace must differ from the other
+# test files' for it.
+set_target_properties(jointly_tests PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)
 
 # `jointly view`'s page in headless Chromium (tests/browser/viewer_test.mjs); it skips (exit 77)
 # without Chromium or the three.js cache, and is skipped here without node: scripts/setup installs
