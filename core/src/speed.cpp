@@ -94,13 +94,13 @@ double speed_share(const Vec3& hand_velocity, const Vec3& contribution, double p
   return speed < kStill ? 0.0 : hand_velocity.dot(contribution) / (speed * period);
 }
 
-SpeedSignal speed_signal(const Vec3& hand_velocity, double desired, double period) {
+SpeedSignal speed_signal(const Vec3& hand_velocity, double desired, double period, SpeedProfile::Mode mode) {
   const double measured = hand_velocity.norm();
   const double log_ratio = log_speed_ratio(measured, desired);
   return {measured,
           measured < kStill ? Vec3::Zero() : Vec3(hand_velocity / (measured * measured * period)),
           log_ratio,
-          scaled_gain(1, kDistributedRate * log_ratio)};
+          mode == SpeedProfile::Mode::distributed ? scaled_gain(1, kDistributedRate * log_ratio) : 1.0};
 }
 
 double central_speed_gain(double gain, const SpeedSignal& signal, bool may_raise) {

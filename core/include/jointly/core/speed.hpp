@@ -133,10 +133,10 @@ struct SpeedSignal {
   double measured = 0;             // |v|, m/s
   Vec3 per_contribution = Vec3::Zero();  // v / (|v|^2 dt); zero when the hand does not move
   double log_ratio = 0;            // ln(V_des / |v|), bounded
-  double full_share_factor = 1;    // the factor on K_s,i of an agent that carries a full share
+  double full_share_factor = 1;    // distributed mode: the factor on K_s,i of an agent that carries a full share
 };
 
-SpeedSignal speed_signal(const Vec3& hand_velocity, double desired, double period);
+SpeedSignal speed_signal(const Vec3& hand_velocity, double desired, double period, SpeedProfile::Mode mode);
 
 // Eq. 6 as an update (see the top of this file): K_s after a cycle at hand speed `measured`.
 // `may_raise` false keeps it from growing.
