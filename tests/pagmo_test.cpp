@@ -91,7 +91,8 @@ TEST(PagmoFront, EveryMemberIsNonDominatedAmongAllEvaluatedAndNoneIsMissing) {
     for (const auto& [genes, other] : evaluated) EXPECT_FALSE(other[0] <= v[0] && other[1] <= v[1] && other != v);
   }
   // Completeness: every evaluated candidate that nothing dominates has its objectives in the front.
-  for (const auto& [genes, v] : evaluated) {
+  for (const auto& entry : evaluated) {
+    const std::vector<double>& v = entry.second;  // not a structured binding: clang 14 cannot capture one
     const bool dominated = std::any_of(evaluated.begin(), evaluated.end(), [&](const auto& other) {
       return other.second[0] <= v[0] && other.second[1] <= v[1] && other.second != v;
     });
