@@ -57,14 +57,14 @@ double target_share(const SupportGeometry& g, double zone) {
 }
 
 // The balance zone's narrowing (controller.hpp). Where the hand stalls with the COM still well
-// inside (the target's and the COM objective's
-// pulls in balance, or a joint that could help held on its limit by the COM's pull), the target
-// takes a larger share of the COM's room, but only then: a zone narrowed from the start reached
-// more under failures (jointly tolerance, k = 8: 93.3 -> 95.3 % with 0.35) and made the agents
-// chatter 33 % more round obstacles. Where the hand is paced (by the speed law, or slowed by
-// the clearance objective) a slow hand is no stall, and narrowing there only added chatter (the
-// obstacle training scenario's mean 1.43 -> 1.61) and energy (speed training 197 -> 237 J). The
-// zone never widens back within an episode, so that it cannot cycle with the stall it answers.
+// inside (the target's and the COM objective's pulls in balance, or a joint that could help held on
+// its limit by the COM's pull), the target takes a larger share of the COM's room, but only then: a
+// zone narrowed from the start reached more under failures (jointly tolerance, k = 8: 93.3 ->
+// 95.3 % with 0.35) and made the agents chatter 33 % more round obstacles. Where the hand is paced (by
+// the speed law, or slowed by the clearance objective) a slow hand is no stall, and narrowing there
+// only added chatter (the obstacle training scenario's mean 1.43 -> 1.61) and energy (speed
+// training 197 -> 237 J). The zone never widens back within an episode, so that it cannot cycle
+// with the stall it answers.
 void narrow_balance_zone(const CycleState& state, SharedState& shared) {
   const bool paced = state.speed.active || state.clearance.priority > 0;
   if (shared.approach_speed < kStallSpeed && !paced)
