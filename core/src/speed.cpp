@@ -113,8 +113,8 @@ double agent_speed_gain(double gain, const Vec3& contribution, bool limited, con
   const double weight = std::clamp(contribution.dot(signal.per_contribution) / kFullShare, 0.0, 1.0);
   if (weight == 0) return gain;
   if (limited && signal.log_ratio > 0) return std::clamp(gain, kMinSpeedGain, kMaxSpeedGain);
-  // The agents that carry a full share all take the same factor, worked out once (an exp per
-  // agent was a third of the law's cost).
+  // The agents that carry a full share all take the same factor, worked out once for all of them
+  // rather than by an exp of each one's own.
   if (weight == 1) return std::clamp(gain * signal.full_share_factor, kMinSpeedGain, kMaxSpeedGain);
   return scaled_gain(gain, kDistributedRate * signal.log_ratio * weight);
 }

@@ -17,6 +17,7 @@
 #include <jointly/core/support.hpp>
 
 #include <Eigen/Core>
+#include <limits>
 #include <vector>
 
 namespace jointly {
@@ -48,8 +49,9 @@ struct SharedState {
   Vec3 hand_velocity = Vec3::Zero();  // m/s, the hand's motion over the last step
   bool hand_velocity_known = false;   // false on the first cycle: no step measured yet
   // m/s: how fast the hand has lately been closing on the target, a moving average over about
-  // kApproachCycles cycles of the target distance's decrease (a new target does not count).
-  double approach_speed = 0;
+  // kApproachCycles cycles of the target distance's decrease (a new target does not count);
+  // infinite until a second cycle measures it.
+  double approach_speed = std::numeric_limits<double>::infinity();
   // The balance zone's width as a share of D2, in (0, 1]: the COM objective acts where
   // D1 < balance_zone D2 (controller.hpp). Starts at 1 and narrows while the hand stalls; a first
   // cycle (shared_before false) puts it back.
