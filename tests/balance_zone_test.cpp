@@ -2,9 +2,9 @@
 // reads is the moving average of the shared target distance's decrease, recomputed here from the
 // distances an episode hands its observer; the zone narrows in exactly the cycles after one whose
 // approach speed was below kStallSpeed with no body within the clearance zone (no speed control
-// here), by kZoneNarrowing down to kNarrowestBalanceZone; a hand
-// that never stalls keeps the zone at 1 (so eq. 4 blends as before); and where it narrows, the
-// targets that stalled with the zone at 1 are reached on a held foot, inside the support polygon.
+// here), by kZoneNarrowing down to kNarrowestBalanceZone; a hand that never stalls keeps the zone
+// at 1 (so eq. 4 blends as before); and where it narrows, the targets that stalled with the zone
+// at 1 are reached on a held foot, inside the support polygon.
 #include <jointly/core/controller.hpp>
 
 #include "support/hrp2_episodes.hpp"
