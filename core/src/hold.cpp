@@ -296,19 +296,42 @@ HoldModel make_hold(const Model& model, std::string link, int body, const Frame&
   return hold;
 }
 
+namespace {
+
+// The joints of `flags` that are set, as runs [first, last) of consecutive indices.
+std::vector<std::pair<int, int>> runs_of(const std::vector<char>& flags) {
+  std::vector<std::pair<int, int>> runs;
+  const int n = static_cast<int>(flags.size());
+  for (int i = 0; i < n; ++i) {
+    if (!flags[i]) continue;
+    int end = i + 1;
+    while (end < n && flags[end]) ++end;
+    runs.emplace_back(i, end);
+    i = end;
+  }
+  return runs;
+}
+
+}  // namespace
+
 Holds make_holds(const Model& model, std::vector<HoldModel> feet) {
-  Holds h{std::move(feet), std::vector<char>(model.size(), 0), std::vector<char>(model.size(), 0)};
+  Holds h{std::move(feet), std::vector<char>(model.size(), 0), std::vector<char>(model.size(), 0), {}, {}, {}};
   for (const HoldModel& foot : h.feet) {
     if (foot.leg.empty()) throw std::invalid_argument("foot hold '" + foot.link + "' has no leg to hold it");
     for (int j : foot.leg) h.held[j] = 1;
     for (int j : foot.hips) h.carries_hips[j] = 1;
   }
+  std::vector<char> other(model.size());
+  for (int j = 0; j < model.size(); ++j) other[j] = !h.held[j] && !h.carries_hips[j];
+  h.carrier_runs = runs_of(h.carries_hips);
+  h.leg_runs = runs_of(h.held);
+  h.other_runs = runs_of(other);
   return h;
 }
 
 HoldsData make_holds_data(const Model& model) {
   const Eigen::VectorXd zero = Eigen::VectorXd::Zero(model.size());
-  return {{}, zero, zero, zero, zero, false, zero};
+  return {{}, {}, zero, zero, zero, zero, false, zero};
 }
 
 HoldError hold_error(const Model& model, const Data& data, const HoldModel& hold) {
@@ -317,7 +340,11 @@ HoldError hold_error(const Model& model, const Data& data, const HoldModel& hold
 
 void measure_holds(const Model& model, const Data& data, const Holds& holds, HoldsData& hd) {
   hd.errors.resize(holds.feet.size());
-  for (std::size_t k = 0; k < holds.feet.size(); ++k) hd.errors[k] = hold_error(model, data, holds.feet[k]);
+  hd.linearizations.resize(holds.feet.size());
+  for (std::size_t k = 0; k < holds.feet.size(); ++k) {
+    hd.errors[k] = hold_error(model, data, holds.feet[k]);
+    hd.linearizations[k].current = false;
+  }
 }
 
 namespace {
@@ -336,13 +363,23 @@ bool motion_off_limits(const Model& model, const Data& data, const FreeJoints& l
   return !wanted.isZero(0);
 }
 
+// Whether the leg and its carriers get the fixed-size work (and a kept linearization).
+bool fixed_size(const FreeJoints& legs, const FreeJoints& hips) { return legs.size == kFixed && hips.size <= kFixed; }
+
+// The leg's first order, worked out unless it is current.
+const LegLinearization& linearize(const Model& model, const Data& data, const HoldModel& hold, const FreeJoints& legs,
+                                  const FreeJoints& hips, LegLinearization& linearization) {
+  if (linearization.current) return linearization;
+  linearization.leg_jacobian = foot_jacobian<kFixed>(model, data, hold, legs);
+  linearization.hip_jacobian = foot_jacobian<kFixed>(model, data, hold, hips);
+  linearization.response = -pseudo_inverse_times(linearization.leg_jacobian, linearization.hip_jacobian);
+  linearization.current = true;
+  return linearization;
+}
+
 template <int LegCols, int HipCols>
-void ask_free_carriers(const Model& model, const Data& data, const HoldModel& hold, const FreeJoints& legs,
+void ask_free_carriers(const LegResponse<LegCols, HipCols>& response, const JointStep<LegCols>& wanted,
                        const FreeJoints& hips, Eigen::VectorXd& request) {
-  JointStep<LegCols> wanted;
-  if (!motion_off_limits<LegCols>(model, data, legs, wanted)) return;
-  const LegResponse<LegCols, HipCols> response =
-      -pseudo_inverse_times(foot_jacobian<LegCols>(model, data, hold, legs), foot_jacobian<HipCols>(model, data, hold, hips));
   const JointStep<HipCols> asked = response.transpose() * wanted;
   for (int c = 0; c < hips.size; ++c) request[hips.index[c]] += asked[c];
 }
@@ -352,14 +389,24 @@ void ask_free_carriers(const Model& model, const Data& data, const HoldModel& ho
 void ask_carriers(const Model& model, const Data& data, const Holds& holds, const std::vector<char>& locked,
                   HoldsData& hd) {
   hd.carrier_request.setZero();
-  for (const HoldModel& hold : holds.feet) {
+  for (std::size_t k = 0; k < holds.feet.size(); ++k) {
+    const HoldModel& hold = holds.feet[k];
     if (hold.hips.empty() || hold.leg.size() > kMaxLegJoints || hold.hips.size() > kMaxLegJoints) continue;
     const FreeJoints legs = free_joints(hold.leg, locked), hips = free_joints(hold.hips, locked);
     if (hips.size == 0 || legs.size == 0) continue;
-    if (legs.size == kFixed && hips.size <= kFixed)
-      ask_free_carriers<kFixed, kFixed>(model, data, hold, legs, hips, hd.carrier_request);
-    else
-      ask_free_carriers<Eigen::Dynamic, Eigen::Dynamic>(model, data, hold, legs, hips, hd.carrier_request);
+    if (fixed_size(legs, hips)) {
+      JointStep<kFixed> wanted;
+      if (!motion_off_limits<kFixed>(model, data, legs, wanted)) continue;
+      const LegLinearization& linear = linearize(model, data, hold, legs, hips, hd.linearizations[k]);
+      ask_free_carriers<kFixed, kFixed>(linear.response, wanted, hips, hd.carrier_request);
+    } else {
+      JointStep<Eigen::Dynamic> wanted;
+      if (!motion_off_limits<Eigen::Dynamic>(model, data, legs, wanted)) continue;
+      const LegResponse<Eigen::Dynamic, Eigen::Dynamic> response =
+          -pseudo_inverse_times(foot_jacobian<Eigen::Dynamic>(model, data, hold, legs),
+                                foot_jacobian<Eigen::Dynamic>(model, data, hold, hips));
+      ask_free_carriers<Eigen::Dynamic, Eigen::Dynamic>(response, wanted, hips, hd.carrier_request);
+    }
   }
 }
 
@@ -369,10 +416,8 @@ namespace {
 // HipCols.
 template <int LegCols, int HipCols>
 bool fit_free_hip_step(const Model& model, const Data& data, const HoldModel& hold, const FreeJoints& legs,
-                       const FreeJoints& hips, double period, Eigen::VectorXd& step) {
-  const FootJacobian<LegCols> leg_jac = foot_jacobian<LegCols>(model, data, hold, legs);
-  const FootJacobian<HipCols> hip_jac = foot_jacobian<HipCols>(model, data, hold, hips);
-  const LegResponse<LegCols, HipCols> response = -pseudo_inverse_times(leg_jac, hip_jac);
+                       const FreeJoints& hips, const FootJacobian<LegCols>& leg_jac, const FootJacobian<HipCols>& hip_jac,
+                       const LegResponse<LegCols, HipCols>& response, double period, Eigen::VectorXd& step) {
   // The foot's error matters only in the directions the leg cannot reach: none with six free joints.
   const Twist error = legs.size < 6 ? foot_twist(model, data, hold) : Twist::Zero();
   const FollowableSteps<HipCols> followable = followable_steps(leg_jac, hip_jac, error);
@@ -449,15 +494,21 @@ bool fit_free_hip_step(const Model& model, const Data& data, const HoldModel& ho
 }  // namespace
 
 bool fit_hip_step(const Model& model, const Data& data, const HoldModel& hold, const std::vector<char>& locked,
-                  double period, Eigen::VectorXd& step) {
+                  double period, LegLinearization& linearization, Eigen::VectorXd& step) {
   if (hold.leg.empty() || hold.hips.empty() || hold.leg.size() > kMaxLegJoints || hold.hips.size() > kMaxLegJoints)
     return false;
   for (int j : hold.leg) step[j] = 0;  // the free leg joints get their predicted answer below
   const FreeJoints legs = free_joints(hold.leg, locked), hips = free_joints(hold.hips, locked);
   if (hips.size == 0) return false;
-  if (legs.size == kFixed && hips.size <= kFixed)
-    return fit_free_hip_step<kFixed, kFixed>(model, data, hold, legs, hips, period, step);
-  return fit_free_hip_step<Eigen::Dynamic, Eigen::Dynamic>(model, data, hold, legs, hips, period, step);
+  if (fixed_size(legs, hips)) {
+    const LegLinearization& linear = linearize(model, data, hold, legs, hips, linearization);
+    return fit_free_hip_step<kFixed, kFixed>(model, data, hold, legs, hips, linear.leg_jacobian, linear.hip_jacobian,
+                                             linear.response, period, step);
+  }
+  const FootJacobian<Eigen::Dynamic> leg_jac = foot_jacobian<Eigen::Dynamic>(model, data, hold, legs);
+  const FootJacobian<Eigen::Dynamic> hip_jac = foot_jacobian<Eigen::Dynamic>(model, data, hold, hips);
+  return fit_free_hip_step<Eigen::Dynamic, Eigen::Dynamic>(model, data, hold, legs, hips, leg_jac, hip_jac,
+                                                           -pseudo_inverse_times(leg_jac, hip_jac), period, step);
 }
 
 HoldResult restore_hold(const Model& model, Data& data, const HoldModel& hold, const HoldError& before,
@@ -511,46 +562,46 @@ bool closed_form_for_all(const Holds& holds, const std::vector<char>& locked) {
   return true;
 }
 
-// The forward sweep of every joint but the held legs' (each a subtree of its own when it closes
-// in closed form).
-void forward_kinematics_around_legs(const Model& model, const Holds& holds, Data& data) {
-  for (int i = 0; i < model.size();) {
-    if (holds.held[i]) {
-      i = model.joints[i].subtree_end;
-      continue;
-    }
-    int end = i;
-    while (end < model.size() && !holds.held[end]) ++end;
-    forward_kinematics(model, data, i, end);
-    i = end;
+// Moves the joints of `runs` by their steps and sweeps their frames (their parents' are current).
+void move_runs(const Model& model, const std::vector<std::pair<int, int>>& runs, const Eigen::VectorXd& step,
+               Data& data) {
+  for (const auto& [first, last] : runs) {
+    for (int i = first; i < last; ++i)
+      if (step[i] != 0) move_joint(model, data, i, step[i]);
+    forward_kinematics(model, data, first, last);
   }
 }
 
-// Moves every joint by its step from the saved configuration and lets the legs follow. On
-// failure the saved configuration is back, and the answer says why.
-HoldResult try_steps(const Model& model, const Holds& holds, const std::vector<char>& locked, double period,
-                     Data& data, const HoldsData& hd, const Eigen::VectorXd& step) {
+// Moves the hip carriers by their steps from the saved configuration, and the legs too when they
+// iterate (a closed form needs neither their predicted step nor their frames), and lets the legs
+// follow. Nothing else moves: no closure depends on it, and it takes its step once the legs' step
+// is settled (finish_step). On failure the saved configuration is back in q and its cosines and
+// sines; the closure joints' frames are left as the try made them.
+HoldResult try_leg_steps(const Model& model, const Holds& holds, const std::vector<char>& locked, double period,
+                         Data& data, const HoldsData& hd, const Eigen::VectorXd& step) {
   restore(data, hd);
-  // Legs that close in closed form need neither their predicted step nor their frames before
-  // their closure (restore_hold): they stay as they stood until then.
-  const bool closed = closed_form_for_all(holds, locked);
-  for (int i = 0; i < model.size(); ++i)
-    if (step[i] != 0 && !(closed && holds.held[i])) move_joint(model, data, i, step[i]);
-  if (closed) {
-    forward_kinematics_around_legs(model, holds, data);
-  } else {
-    forward_kinematics(model, data);
-  }
+  move_runs(model, holds.carrier_runs, step, data);
+  if (!closed_form_for_all(holds, locked)) move_runs(model, holds.leg_runs, step, data);
   HoldResult all{true, true, 0.0};
   for (std::size_t k = 0; k < holds.feet.size(); ++k) {
     const HoldResult r = restore_hold(model, data, holds.feet[k], hd.errors[k], locked, hd.q_before, period);
     all = {all.converged && r.converged, all.within_range && r.within_range, std::max(all.speed_ratio, r.speed_ratio)};
     if (!r.converged || !r.within_range) break;
   }
-  if (all.ok()) return all;
-  restore(data, hd);
-  forward_kinematics(model, data);
+  if (!all.ok()) restore(data, hd);
   return all;
+}
+
+// Once the legs' step is settled: the joints outside the closures take theirs (none when the legs
+// could follow no step at all, as then nothing moves), and every frame is made current.
+void finish_step(const Model& model, const Holds& holds, bool legs_followed, const Eigen::VectorXd& step,
+                 Data& data) {
+  if (legs_followed) {
+    move_runs(model, holds.other_runs, step, data);
+    return;
+  }
+  for (const auto* runs : {&holds.carrier_runs, &holds.leg_runs})  // back to the saved frames
+    for (const auto& [first, last] : *runs) forward_kinematics(model, data, first, last);
 }
 
 // Where the first order let a leg joint reach its limit, the second order takes it past, and the
@@ -568,7 +619,7 @@ bool shortened_step_follows(const Model& model, const Holds& holds, const std::v
     share *= 0.5;
     for (int i = 0; i < model.size(); ++i)
       step[i] = holds.carries_hips[i] || holds.held[i] ? share * hd.wanted[i] : hd.wanted[i];
-    if (try_steps(model, holds, locked, period, data, hd, step).ok()) return true;
+    if (try_leg_steps(model, holds, locked, period, data, hd, step).ok()) return true;
   }
   step = hd.wanted;
   return false;
@@ -576,8 +627,8 @@ bool shortened_step_follows(const Model& model, const Holds& holds, const std::v
 
 // Not even a short step follows: the hip carriers take their steps one at a time, each kept only
 // if the legs can follow it together with those kept before; the legs start their closure from
-// where they stand.
-void carriers_one_at_a_time(const Model& model, const Holds& holds, const std::vector<char>& locked, double period,
+// where they stand. Whether the legs follow the kept steps (they do when none is kept).
+bool carriers_one_at_a_time(const Model& model, const Holds& holds, const std::vector<char>& locked, double period,
                             Data& data, HoldsData& hd, Eigen::VectorXd& step) {
   for (int i = 0; i < model.size(); ++i)
     if (holds.held[i]) step[i] = 0;
@@ -587,9 +638,9 @@ void carriers_one_at_a_time(const Model& model, const Holds& holds, const std::v
   for (int i = 0; i < model.size(); ++i) {
     if (!holds.carries_hips[i] || hd.wanted[i] == 0) continue;
     step[i] = hd.wanted[i];
-    if (!try_steps(model, holds, locked, period, data, hd, step).ok()) step[i] = 0;
+    if (!try_leg_steps(model, holds, locked, period, data, hd, step).ok()) step[i] = 0;
   }
-  try_steps(model, holds, locked, period, data, hd, step);
+  return try_leg_steps(model, holds, locked, period, data, hd, step).ok();
 }
 
 }  // namespace
@@ -598,13 +649,18 @@ void step_holding_feet(const Model& model, const Holds& holds, const std::vector
                        Data& data, HoldsData& hd, Eigen::VectorXd& step) {
   save(data, hd);
   hd.vetoed = false;
-  for (const HoldModel& foot : holds.feet) hd.vetoed = fit_hip_step(model, data, foot, locked, period, step) || hd.vetoed;
-  if (!try_steps(model, holds, locked, period, data, hd, step).ok()) {
+  hd.linearizations.resize(holds.feet.size());
+  for (std::size_t k = 0; k < holds.feet.size(); ++k)
+    hd.vetoed = fit_hip_step(model, data, holds.feet[k], locked, period, hd.linearizations[k], step) || hd.vetoed;
+  bool legs_followed = try_leg_steps(model, holds, locked, period, data, hd, step).ok();
+  if (!legs_followed) {
     hd.vetoed = true;
-    if (!shortened_step_follows(model, holds, locked, period, data, hd, step))
-      carriers_one_at_a_time(model, holds, locked, period, data, hd, step);
+    legs_followed = shortened_step_follows(model, holds, locked, period, data, hd, step) ||
+                    carriers_one_at_a_time(model, holds, locked, period, data, hd, step);
   }
+  finish_step(model, holds, legs_followed, step, data);
   step = data.q - hd.q_before;
+  for (LegLinearization& linear : hd.linearizations) linear.current = false;  // the configuration moved
 }
 
 }  // namespace jointly

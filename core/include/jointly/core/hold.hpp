@@ -19,6 +19,7 @@
 
 #include <Eigen/Core>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace jointly {
@@ -64,10 +65,14 @@ ClosedFormLeg closed_form_leg(const Model& model, const std::vector<int>& leg, i
 struct Holds {
   std::vector<HoldModel> feet;
   std::vector<char> held;          // joints that belong to a leg of `feet`
-  std::vector<char> carries_hips;  // joints between the root and a held leg
+  std::vector<char> carries_hips;  // joints between the root and a held leg: with `held`, all that
+                                   // any leg's closure depends on
+  // The same as runs [first, last) of consecutive joints, for the sweeps of step_holding_feet: the
+  // hip carriers, the held legs, and all the other joints.
+  std::vector<std::pair<int, int>> carrier_runs, leg_runs, other_runs;
 };
 
-// Fills `held` and `carries_hips`; every foot must have a leg.
+// Fills `held`, `carries_hips` and the runs; every foot must have a leg.
 Holds make_holds(const Model& model, std::vector<HoldModel> feet);
 
 struct HoldError {
@@ -78,9 +83,20 @@ struct HoldError {
 // How far the foot of `hold` is from where it is held, for the current frames.
 HoldError hold_error(const Model& model, const Data& data, const HoldModel& hold);
 
+// A leg's first order at the cycle's configuration: the foot's motion per unit motion of its
+// free leg joints and of its free hip carriers (world frame, zero columns past the free joints),
+// and the leg's answer to the hips, R (see fit_hip_step). Kept for a leg and carriers of at most
+// six free joints each, since ask_carriers and fit_hip_step both need it in a cycle near a leg
+// limit; `current` until the configuration changes.
+struct LegLinearization {
+  Eigen::Matrix<double, 6, 6> leg_jacobian, hip_jacobian, response;
+  bool current = false;
+};
+
 // Everything the holds write during a cycle, allocated once.
 struct HoldsData {
   std::vector<HoldError> errors;  // per foot, at the last sense (before the step)
+  std::vector<LegLinearization> linearizations;  // per foot, sized with `errors`
   Eigen::VectorXd q_before, cos_before, sin_before;  // where the cycle's step started
   Eigen::VectorXd wanted;  // the agents' step before a leg vetoed part of it
   bool vetoed = false;     // some leg could not follow the whole of the last step
@@ -91,7 +107,8 @@ struct HoldsData {
 
 HoldsData make_holds_data(const Model& model);
 
-// Every foot's error for the current frames (part of sensing; `errors` is sized on the first call).
+// Every foot's error for the current frames (part of sensing; `errors` and `linearizations` are
+// sized on the first call, and the linearizations are due again).
 void measure_holds(const Model& model, const Data& data, const Holds& holds, HoldsData& hd);
 
 // Part of sensing: each leg with a free joint within kLegLimitBand of a limit asks its free hip
@@ -125,9 +142,10 @@ struct HoldResult {
 // reach, the foot error left by the last cycle), then, as little as it takes, onto those whose
 // dq_leg keeps every leg joint inside its limits and its speed limit; what still does not fit is
 // scaled down. Locked joints keep a zero step. The leg's part of `step` is set to its predicted
-// dq_leg, where the closure starts from. True when the veto changed the step.
+// dq_leg, where the closure starts from. True when the veto changed the step. `linearization` is
+// the leg's, worked out here unless it is current.
 bool fit_hip_step(const Model& model, const Data& data, const HoldModel& hold, const std::vector<char>& locked,
-                  double period, Eigen::VectorXd& step);
+                  double period, LegLinearization& linearization, Eigen::VectorXd& step);
 
 // Moves the free leg joints so that the foot is back in place, updating the leg's frames, and
 // says whether the leg could do it within its limits from q_before over one `period`: in closed
@@ -144,8 +162,9 @@ HoldResult restore_hold(const Model& model, Data& data, const HoldModel& hold, c
 // first vetoes what it cannot follow (fit_hip_step); if the exact closure still fails, the hip
 // carriers' and the legs' step is halved up to three times (its second order took a leg joint past
 // a limit that its first order reached); if that fails too, the hip carriers take their steps one
-// at a time, each kept only if the legs follow it together with those kept before. The other
-// joints move on in every case. `step` ends as what every joint actually did, the legs' closure
+// at a time, each kept only if the legs follow it together with those kept before. These tries
+// move only the hip carriers and the legs; the other joints take their steps once, after the
+// legs' step is settled. `step` ends as what every joint actually did, the legs' closure
 // included; the frames are left current.
 void step_holding_feet(const Model& model, const Holds& holds, const std::vector<char>& locked, double period,
                        Data& data, HoldsData& hd, Eigen::VectorXd& step);
