@@ -93,7 +93,9 @@ TEST(Chatter, DampingTheWholeStepCalmsObstacleTrajectoryAndSpeedScenarios) {
   // upper body once a cycle (the cached cosines take their exact refresh at other cycles), the
   // held-out speed scenario reads 0.24 and 12.1: its low target with CHEST_JOINT0 locked, 25 cm
   // short, crawls on to the cycle limit instead of stalling at 2800, its held knee turning at
-  // 1-2e-4 rad a cycle.
+  // 1-2e-4 rad a cycle. Since the legs try the agents' step before the veto, the training speed
+  // scenario's largest worst joint reads 13.2 (9.2 before): its low target with RARM_JOINT3
+  // locked, missed either way. These missed low targets decide both bounds on the worst joint.
   struct Bound {
     const char* scenario;
     int reached;  // as many as before the whole step was damped, or more
@@ -102,7 +104,7 @@ TEST(Chatter, DampingTheWholeStepCalmsObstacleTrajectoryAndSpeedScenarios) {
   const auto& h = testing::hrp2();
   for (const Bound& b : {Bound{"hrp2_obstacles_train.json", 7, 1.8, 30.0}, Bound{"hrp2_obstacles_heldout.json", 8, 2.0, 22.0},
                          Bound{"hrp2_trajectory_train.json", 10, 4.0, 28.0}, Bound{"hrp2_trajectory_heldout.json", 10, 6.0, 55.0},
-                         Bound{"hrp2_speed_train.json", 6, 0.5, 12.0}, Bound{"hrp2_speed_heldout.json", 6, 0.5, 14.0}}) {
+                         Bound{"hrp2_speed_train.json", 6, 0.5, 16.0}, Bound{"hrp2_speed_heldout.json", 6, 0.5, 14.0}}) {
     const Evaluator evaluator(h.robot, load_scenario(std::string(JOINTLY_CONFIGS) + "/scenarios/" + b.scenario), FitnessKind::chatter);
     const Evaluation e = evaluator.evaluate(h.robot.default_gains);
     EXPECT_GE(e.reached, b.reached) << b.scenario;

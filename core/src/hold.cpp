@@ -648,11 +648,18 @@ bool carriers_one_at_a_time(const Model& model, const Holds& holds, const std::v
 void step_holding_feet(const Model& model, const Holds& holds, const std::vector<char>& locked, double period,
                        Data& data, HoldsData& hd, Eigen::VectorXd& step) {
   save(data, hd);
+  // Legs in closed form first try the agents' step as it is, and the veto runs only where they
+  // cannot follow it, unless they vetoed last cycle too (then they most likely must again).
+  const bool vetoed_before = hd.vetoed;
   hd.vetoed = false;
-  hd.linearizations.resize(holds.feet.size());
-  for (std::size_t k = 0; k < holds.feet.size(); ++k)
-    hd.vetoed = fit_hip_step(model, data, holds.feet[k], locked, period, hd.linearizations[k], step) || hd.vetoed;
-  bool legs_followed = try_leg_steps(model, holds, locked, period, data, hd, step).ok();
+  bool legs_followed = !vetoed_before && closed_form_for_all(holds, locked) &&
+                       try_leg_steps(model, holds, locked, period, data, hd, step).ok();
+  if (!legs_followed) {
+    hd.linearizations.resize(holds.feet.size());
+    for (std::size_t k = 0; k < holds.feet.size(); ++k)
+      hd.vetoed = fit_hip_step(model, data, holds.feet[k], locked, period, hd.linearizations[k], step) || hd.vetoed;
+    legs_followed = try_leg_steps(model, holds, locked, period, data, hd, step).ok();
+  }
   if (!legs_followed) {
     hd.vetoed = true;
     legs_followed = shortened_step_follows(model, holds, locked, period, data, hd, step) ||

@@ -158,14 +158,16 @@ HoldResult restore_hold(const Model& model, Data& data, const HoldModel& hold, c
                         const std::vector<char>& locked, const Eigen::VectorXd& q_before, double period);
 
 // The holds' part of a cycle: moves every joint by `step` (the agents' steps, zero for the legs
-// and the locked joints) from the configuration in `data`, and lets every held leg follow. Each leg
-// first vetoes what it cannot follow (fit_hip_step); if the exact closure still fails, the hip
-// carriers' and the legs' step is halved up to three times (its second order took a leg joint past
-// a limit that its first order reached); if that fails too, the hip carriers take their steps one
-// at a time, each kept only if the legs follow it together with those kept before. These tries
-// move only the hip carriers and the legs; the other joints take their steps once, after the
-// legs' step is settled. `step` ends as what every joint actually did, the legs' closure
-// included; the frames are left current.
+// and the locked joints) from the configuration in `data`, and lets every held leg follow. Where
+// every leg closes in closed form and none vetoed last cycle, the legs first try the step as it is:
+// the veto keeps a leg within its limits and speeds to first order, and the exact closure checks
+// them itself. Otherwise, or when that fails, each leg vetoes what it cannot follow
+// (fit_hip_step); if the exact closure still fails, the hip carriers' and the legs' step is halved
+// up to three times (its second order took a leg joint past a limit that its first order
+// reached); if that fails too, the hip carriers take their steps one at a time, each kept only if
+// the legs follow it together with those kept before. These tries move only the hip carriers and
+// the legs; the other joints take their steps once, after the legs' step is settled. `step` ends
+// as what every joint actually did, the legs' closure included; the frames are left current.
 void step_holding_feet(const Model& model, const Holds& holds, const std::vector<char>& locked, double period,
                        Data& data, HoldsData& hd, Eigen::VectorXd& step);
 
