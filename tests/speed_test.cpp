@@ -133,11 +133,8 @@ class HandSpeed : public ::testing::TestWithParam<double> {};
 // The speed is held within 10 % on 99 % of the cycles after 0.5 s. What is left are single-cycle
 // dips (down to -50 %) where a joint reaches a position limit or a held leg vetoes part of the
 // hips' step: the step shrinks before any measurement can tell, and the next cycles restore the
-// speed; a 20 ms mean never strays by more than 20 %. The distributed law's RMS error stays within
-// 1.6 times the central one's: 1.5 held until the legs tried the agents' step before vetoing it,
-// which made the central law's hand steadier (RMS 0.46 -> 0.41, 1.34 -> 1.08, 4.3 -> 3.5 mm/s at
-// 0.05, 0.1 and 0.2 m/s, measured by `reach`) and left the distributed one's as it was.
-TEST_P(HandSpeed, HeldWithinTenPercentAfterHalfASecondInBothModesDistributedWithinOnePointSixOfCentral) {
+// speed; a 20 ms mean never strays by more than 20 %.
+TEST_P(HandSpeed, HeldWithinTenPercentAfterHalfASecondInBothModesDistributedNoWorseThanOneAndAHalfCentral) {
   const double v = GetParam();
   double rms_squares[2] = {0, 0};
   for (auto mode : {SpeedProfile::Mode::central, SpeedProfile::Mode::distributed}) {
@@ -165,7 +162,7 @@ TEST_P(HandSpeed, HeldWithinTenPercentAfterHalfASecondInBothModesDistributedWith
   }
   const double central = std::sqrt(rms_squares[0] / kFarTargets.size());
   const double distributed = std::sqrt(rms_squares[1] / kFarTargets.size());
-  EXPECT_LE(distributed, 1.6 * central) << "distributed " << distributed << " m/s, central " << central << " m/s";
+  EXPECT_LE(distributed, 1.5 * central) << "distributed " << distributed << " m/s, central " << central << " m/s";
 }
 
 INSTANTIATE_TEST_SUITE_P(ConstantSpeeds, HandSpeed, ::testing::Values(0.05, 0.1, 0.2));

@@ -592,16 +592,20 @@ HoldResult try_leg_steps(const Model& model, const Holds& holds, const std::vect
   return all;
 }
 
+// After a failed try, the hip carriers' and the legs' frames of the saved configuration again.
+void sweep_back(const Model& model, const Holds& holds, Data& data) {
+  for (const auto& [first, last] : holds.carrier_runs) forward_kinematics(model, data, first, last);
+  for (const auto& [first, last] : holds.leg_runs) forward_kinematics(model, data, first, last);
+}
+
 // Once the legs' step is settled: the joints outside the closures take theirs (none when the legs
 // could follow no step at all, as then nothing moves), and every frame is made current.
 void finish_step(const Model& model, const Holds& holds, bool legs_followed, const Eigen::VectorXd& step,
                  Data& data) {
-  if (legs_followed) {
+  if (legs_followed)
     move_runs(model, holds.other_runs, step, data);
-    return;
-  }
-  for (const auto* runs : {&holds.carrier_runs, &holds.leg_runs})  // back to the saved frames
-    for (const auto& [first, last] : *runs) forward_kinematics(model, data, first, last);
+  else
+    sweep_back(model, holds, data);
 }
 
 // Where the first order let a leg joint reach its limit, the second order takes it past, and the
@@ -648,13 +652,14 @@ bool carriers_one_at_a_time(const Model& model, const Holds& holds, const std::v
 void step_holding_feet(const Model& model, const Holds& holds, const std::vector<char>& locked, double period,
                        Data& data, HoldsData& hd, Eigen::VectorXd& step) {
   save(data, hd);
-  // Legs in closed form first try the agents' step as it is, and the veto runs only where they
-  // cannot follow it, unless they vetoed last cycle too (then they most likely must again).
+  // Legs in closed form first try the agents' step as it is; the veto runs where they cannot
+  // follow it, and at once where they vetoed last cycle (then they most likely must again).
   const bool vetoed_before = hd.vetoed;
   hd.vetoed = false;
-  bool legs_followed = !vetoed_before && closed_form_for_all(holds, locked) &&
-                       try_leg_steps(model, holds, locked, period, data, hd, step).ok();
+  const bool try_first = !vetoed_before && closed_form_for_all(holds, locked);
+  bool legs_followed = try_first && try_leg_steps(model, holds, locked, period, data, hd, step).ok();
   if (!legs_followed) {
+    if (try_first) sweep_back(model, holds, data);  // the veto linearizes where the step starts
     hd.linearizations.resize(holds.feet.size());
     for (std::size_t k = 0; k < holds.feet.size(); ++k)
       hd.vetoed = fit_hip_step(model, data, holds.feet[k], locked, period, hd.linearizations[k], step) || hd.vetoed;
