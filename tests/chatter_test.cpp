@@ -89,13 +89,11 @@ TEST(Chatter, DampingTheWholeStepCalmsObstacleTrajectoryAndSpeedScenarios) {
   // trajectory ones and 0.65 / 2.11 on the speed ones, and a worst joint of up to 110, 73 and 90
   // reversals a second. Damping the whole step: measured 1.41 / 1.62, 3.39 / 5.38, 0.25 / 0.17,
   // and worst joints up to 24.3, 43.6 and 9.3. The bounds below leave a margin over those, well
-  // under the old figures; every episode still ends as it did. Since the hold's fallbacks move the
-  // upper body once a cycle (the cached cosines take their exact refresh at other cycles), the
-  // held-out speed scenario reads 0.24 and 12.1: its low target with CHEST_JOINT0 locked, 25 cm
-  // short, crawls on to the cycle limit instead of stalling at 2800, its held knee turning at
-  // 1-2e-4 rad a cycle. Since the legs try the agents' step before the veto, the training speed
-  // scenario's largest worst joint reads 13.2 (9.2 before): its low target with RARM_JOINT3
-  // locked, missed either way. These missed low targets decide both bounds on the worst joint.
+  // under the old figures; every episode still ends as it did, but for the held-out speed
+  // scenario's low target, now reached (see below). Since the hold's fallbacks move the upper body
+  // once a cycle and the legs try the agents' step before the veto, the training speed scenario's
+  // largest worst joint reads 13.2 (9.3 before): its low target with RARM_JOINT3 locked, missed
+  // either way, which crawls at the edge of a stall where the last bits decide.
   struct Bound {
     const char* scenario;
     int reached;  // as many as before the whole step was damped, or more
@@ -104,7 +102,7 @@ TEST(Chatter, DampingTheWholeStepCalmsObstacleTrajectoryAndSpeedScenarios) {
   const auto& h = testing::hrp2();
   for (const Bound& b : {Bound{"hrp2_obstacles_train.json", 7, 1.8, 30.0}, Bound{"hrp2_obstacles_heldout.json", 8, 2.0, 22.0},
                          Bound{"hrp2_trajectory_train.json", 10, 4.0, 28.0}, Bound{"hrp2_trajectory_heldout.json", 10, 6.0, 55.0},
-                         Bound{"hrp2_speed_train.json", 6, 0.5, 16.0}, Bound{"hrp2_speed_heldout.json", 6, 0.5, 14.0}}) {
+                         Bound{"hrp2_speed_train.json", 6, 0.5, 16.0}, Bound{"hrp2_speed_heldout.json", 7, 0.5, 4.0}}) {
     const Evaluator evaluator(h.robot, load_scenario(std::string(JOINTLY_CONFIGS) + "/scenarios/" + b.scenario), FitnessKind::chatter);
     const Evaluation e = evaluator.evaluate(h.robot.default_gains);
     EXPECT_GE(e.reached, b.reached) << b.scenario;
@@ -116,11 +114,11 @@ TEST(Chatter, DampingTheWholeStepCalmsObstacleTrajectoryAndSpeedScenarios) {
 
 TEST(Chatter, ReachedSpeedControlledEpisodesMeetTheIssuesBounds) {
   // Issue 6's goal, chatter <= 0.5 and <= 3 on the worst joint, holds in every reached episode of
-  // both speed scenarios but the lowest targets', (0.25, -0.15, 0.05) and (0.2, -0.3, 0.1): 12 of
-  // the 12 others reach. The low targets crawl at the edge of a stall for 10 s or more, where the
-  // outcome turns on the last bits of the cached cosines (when the hold's fallbacks stopped moving
-  // the upper body once a try, (0.2, -0.3, 0.1) went from 4 cm short at the cycle limit to reached
-  // after 2570 cycles, at 0.53 and 4.05); they get the bounds measured then, with a margin.
+  // both speed scenarios: 13 of 16. The misses are the lowest targets, (0.25, -0.15, 0.05) with
+  // and without RARM_JOINT3 and (0.2, -0.3, 0.1) with CHEST_JOINT0 locked. These crawl at the edge
+  // of a stall for 10 s or more, where the outcome turns on the last bits: (0.2, -0.3, 0.1) without
+  // a failure was 4 cm short at the cycle limit until the hold's tries stopped moving the upper
+  // body; it is now reached after 2257 cycles at 0.496 and 2.3 (the same with GCC and clang).
   const auto& h = testing::hrp2();
   int reached = 0;
   for (const char* name : {"hrp2_speed_train.json", "hrp2_speed_heldout.json"}) {
@@ -128,13 +126,12 @@ TEST(Chatter, ReachedSpeedControlledEpisodesMeetTheIssuesBounds) {
     for (const EpisodeSpec& spec : evaluator.episodes()) {
       const EpisodeResult r = evaluator.run(h.robot.default_gains, spec);
       if (r.outcome != Outcome::reached) continue;
-      const bool low = spec.task.target().z() < 0.2;
-      reached += low ? 0 : 1;
-      EXPECT_LE(r.metrics.chatter, low ? 0.8 : 0.5) << name;
-      EXPECT_LE(r.metrics.chatter_worst_joint, low ? 6.0 : 3.0) << name;
+      ++reached;
+      EXPECT_LE(r.metrics.chatter, 0.5) << name;
+      EXPECT_LE(r.metrics.chatter_worst_joint, 3.0) << name;
     }
   }
-  EXPECT_EQ(reached, 12);
+  EXPECT_GE(reached, 13);
 }
 
 }  // namespace
