@@ -660,7 +660,6 @@ void step_holding_feet(const Model& model, const Holds& holds, const std::vector
   bool legs_followed = try_first && try_leg_steps(model, holds, locked, period, data, hd, step).ok();
   if (!legs_followed) {
     if (try_first) sweep_back(model, holds, data);  // the veto linearizes where the step starts
-    hd.linearizations.resize(holds.feet.size());
     for (std::size_t k = 0; k < holds.feet.size(); ++k)
       hd.vetoed = fit_hip_step(model, data, holds.feet[k], locked, period, hd.linearizations[k], step) || hd.vetoed;
     legs_followed = try_leg_steps(model, holds, locked, period, data, hd, step).ok();
