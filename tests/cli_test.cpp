@@ -145,6 +145,12 @@ TEST_F(Cli, BadProfilesAreRejected) {
                   {"p.json", "soles[0].x"});
   expect_rejected("robot --profile " + file("p.json", R"({"postures": {"up": {"RLEG_JOINT3": 3.5}}})"),
                   {"p.json", "postures.up.RLEG_JOINT3", "limits"});
+  expect_rejected("robot --profile " + file("p.json", R"({"stall_detours": [[0.2, 0, 0.4], [0.1, "up", 0]]})"),
+                  {"p.json", "stall_detours[1]"});
+  expect_rejected("robot --profile " + file("p.json", R"({"stall_detours": {"up": [0, 0, 1]}})"), {"p.json", "stall_detours"});
+  std::string seventeen_detours = R"({"stall_detours": [[0, 0, 1])";
+  for (int k = 1; k < 17; ++k) seventeen_detours += ", [0, 0, 1]";
+  expect_rejected("robot --profile " + file("p.json", seventeen_detours + "]}"), {"p.json", "stall_detours", "at most 16"});
   // Collision shapes: a mesh (what a URDF's mesh-only link has), an unknown kind, a negative radius.
   const std::string hand = R"({"hand": {"link": "RARM_LINK6"}, "collision": {"shapes": [{"link": "RARM_LINK6", )";
   expect_rejected("robot --profile " + file("p.json", hand + R"("kind": "mesh", "filename": "hand.stl"}]}})"),

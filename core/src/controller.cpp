@@ -18,7 +18,7 @@ Controller make_controller(const Model& model, BodyPoint hand, SupportPolygon su
   if (gains.alpha_target.size() != n || gains.alpha_com.size() != n)
     throw std::invalid_argument("gains do not match the model's joints");
   return {hand, std::move(support), make_holds(model, std::move(holds)), std::move(gains),
-          std::vector<char>(model.size(), 0), period, CollisionModel{}, ClearanceOptions{}};
+          std::vector<char>(model.size(), 0), period, CollisionModel{}, ClearanceOptions{}, {}};
 }
 
 CycleState make_cycle_state(const Model& model, const Eigen::VectorXd& q) {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <limits>
+#include <optional>
 #include <stdexcept>
 
 namespace jointly {
@@ -19,11 +20,11 @@ std::string_view outcome_name(Outcome outcome) {
 
 namespace {
 
-CycleRecord record_of(const CycleState& s, std::size_t waypoint) {
+CycleRecord record_of(const CycleState& s, std::size_t waypoint, int detour) {
   const SharedState& sh = s.agents.shared;
   const SpeedData& sp = s.speed;
   return {s.kinematics.q, sh.hand, sh.com, sh.balance ? sh.support.gamma : 1.0, sh.target_distance,
-          sh.com_distance, sh.support.edge_distance, static_cast<int>(waypoint), sh.hand_velocity.norm(),
+          sh.com_distance, sh.support.edge_distance, static_cast<int>(waypoint), detour, sh.hand_velocity.norm(),
           sp.active ? sp.desired : 0.0, sp.active ? sp.gain : Eigen::VectorXd(), s.clearance.min_obstacle,
           s.clearance.min_self};
 }
@@ -58,20 +59,33 @@ Episode run_episode(const Model& model, const Controller& controller, const Eige
   const std::vector<double> beyond = lengths_beyond(task.waypoints);
   const std::size_t last = task.waypoints.size() - 1;
   std::size_t active = 0;
+  std::optional<Vec3> detour;  // where the hand is sent instead of the active waypoint
   Episode e;
   CycleState state = make_cycle_state(model, q0);
   state.clearance.obstacles = task.obstacles;
   const SharedState& shared = state.agents.shared;
   state.speed.active = task.speed.shape != SpeedProfile::Shape::none;
   state.speed.mode = task.speed.mode;
+  const bool detours_allowed = task.obstacles.empty() && !state.speed.active;
   // The hand's path, which a minimum-jerk profile spreads over its duration: to the first
   // waypoint, then through the others.
   const double speed_path = (world_point(model, state.kinematics, controller.hand) - task.waypoints[0]).norm() + beyond[0];
   e.min_support_margin = std::numeric_limits<double>::infinity();
-  double to_go_at_checkpoint = std::numeric_limits<double>::infinity();
+  // The stall detector's window: where it started, and the distance it watches then (to the
+  // detour during one, else the distance still to go).
+  int window_start = 0;
+  double watched_at_start = std::numeric_limits<double>::infinity();
+  const auto head_for = [&](const Vec3& attractor) {
+    retarget(model, state.kinematics, attractor, state.agents);
+    window_start = e.cycles;
+    watched_at_start = shared.target_distance + (detour ? 0.0 : beyond[active]);
+  };
   for (e.cycles = 0;; ++e.cycles) {
-    sense(model, controller, task.waypoints[active], state);
-    if (const std::size_t next = first_not_passed(task, active, shared.hand); next != active) {
+    sense(model, controller, detour ? *detour : task.waypoints[active], state);
+    if (detour && shared.target_distance < task.switch_radius) {
+      detour.reset();
+      head_for(task.waypoints[active]);
+    } else if (const std::size_t next = first_not_passed(task, active, shared.hand); !detour && next != active) {
       active = next;
       retarget(model, state.kinematics, task.waypoints[active], state.agents);  // this cycle's step already heads for it
     }
@@ -81,11 +95,11 @@ Episode run_episode(const Model& model, const Controller& controller, const Eige
       adapt_speed(controller, state);
     }
     if (observe) observe(state);
-    if (options.record) e.trace.push_back(record_of(state, active));
+    if (options.record) e.trace.push_back(record_of(state, active, e.detours * detour.has_value()));
     track_feet(state.holds, e);
     if (shared.balance) e.min_support_margin = std::min(e.min_support_margin, shared.support.edge_distance);
-    const double to_go = shared.target_distance + beyond[active];
-    e.final_distance = to_go;
+    const double to_waypoint = detour ? (shared.hand - task.waypoints[active]).norm() : shared.target_distance;
+    e.final_distance = to_waypoint + beyond[active];
     if (shared.balance && shared.support.edge_distance < 0) {
       e.outcome = Outcome::fell;
       break;
@@ -96,7 +110,7 @@ Episode run_episode(const Model& model, const Controller& controller, const Eige
       e.outcome = Outcome::collided;
       break;
     }
-    if (active == last && shared.target_distance < options.tolerance) {
+    if (active == last && to_waypoint < options.tolerance) {
       e.outcome = Outcome::reached;
       break;
     }
@@ -104,12 +118,22 @@ Episode run_episode(const Model& model, const Controller& controller, const Eige
       e.outcome = Outcome::cycle_limit;
       break;
     }
-    if (e.cycles % options.stall_cycles == 0) {
-      if (to_go_at_checkpoint - to_go < options.stall_progress && e.cycles > 0) {
+    if (e.cycles == 0 || e.cycles == window_start + options.stall_cycles) {
+      const double watched = detour ? shared.target_distance : e.final_distance;
+      const double progress = watched_at_start - watched;
+      const bool detour_left = detours_allowed && !detour && e.detours < static_cast<int>(controller.stall_detours.size());
+      window_start = e.cycles;
+      watched_at_start = watched;
+      if (detour && progress < options.stall_progress) {
+        detour.reset();
+        head_for(task.waypoints[active]);
+      } else if (detour_left && progress < std::max(options.stall_progress, kDetourPace * watched)) {
+        detour = task.waypoints[active] + controller.stall_detours[e.detours++];
+        head_for(*detour);
+      } else if (progress < options.stall_progress) {
         e.outcome = Outcome::stalled;
         break;
       }
-      to_go_at_checkpoint = to_go;
     }
     e.speed_saturated_cycles += state.speed.saturated;
     step(model, controller, state);

@@ -121,6 +121,15 @@ void read_default_gains(const ProfileSource& p, Robot& robot) {
     robot.default_gains = with_joint_gains(robot, robot.default_gains, (*it)["joints"], key_path(where, "joints"));
 }
 
+void read_stall_detours(const ProfileSource& p, Robot& robot) {
+  const auto it = p.json.find("stall_detours");
+  if (it == p.json.end()) return;
+  const std::string where = key_path(p.where, "stall_detours");
+  if (array(*it, where, "stall_detours").size() > kMaxStallDetours)
+    throw InputError(where + ": at most " + std::to_string(kMaxStallDetours) + " detours, got " + std::to_string(it->size()));
+  for (std::size_t k = 0; k < it->size(); ++k) robot.stall_detours.push_back(vec3((*it)[k], key_path(where, "[" + std::to_string(k) + "]")));
+}
+
 // Floor z = 0 at the root sole, axes of the root sole, origin midway between the sole centres.
 void place_world(const ProfileSource& p, Robot& robot) {
   if (robot.soles.empty()) return;
@@ -217,7 +226,8 @@ ProfileSource profile_source(const std::string& robot, const std::optional<std::
     return p;
   }
   require_object(p.json, p.where,
-                 {"name", "urdf", "hand", "soles", "world_posture", "start_posture", "postures", "default_gains", "collision"});
+                 {"name", "urdf", "hand", "soles", "world_posture", "start_posture", "postures", "default_gains", "collision",
+                  "stall_detours"});
   return p;
 }
 
@@ -252,6 +262,7 @@ Robot load_robot(const std::string& robot_name, const std::optional<std::string>
   read_default_gains(p, robot);
   place_world(p, robot);
   read_collision(p, *urdf, source, robot);
+  read_stall_detours(p, robot);
   return robot;
 }
 

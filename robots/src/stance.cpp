@@ -31,6 +31,7 @@ Controller stance_controller(const Robot& robot, const Eigen::VectorXd& q0, Gain
   Controller c = make_controller(model, robot.hand, convex_support(corners), std::move(holds), std::move(gains));
   for (int i : failed) c.locked[i] = 1;
   c.collision = robot.collision;
+  c.stall_detours = robot.stall_detours;
   return c;
 }
 

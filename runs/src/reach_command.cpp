@@ -80,6 +80,7 @@ Json summary_json(const Robot& robot, const Task& task, const Episode& e, const 
             {"max_foot_tilt", e.max_foot_tilt},
             {"min_support_margin", e.min_support_margin},
             {"vetoed_cycles", e.vetoed_cycles},
+            {"detours", e.detours},
             {"waypoints", task.waypoints.size()},
             {"waypoints_passed", e.waypoints_passed},
             {"max_path_deviation", m.max_path_deviation},
@@ -134,6 +135,7 @@ Json trace_json(const Robot& robot, const Episode& e, SpeedProfile::Mode speed_m
                   {"com_distance", r.com_distance},
                   {"support_margin", r.support_margin},
                   {"waypoint", r.waypoint},
+                  {"detour", r.detour},
                   {"hand_speed", r.hand_speed},
                   {"bodies", bodies}};
     put_clearance(cycle, "clearance_obstacles", r.clearance_obstacles);
@@ -207,7 +209,8 @@ void run(ReachCommand c) {
             << e.cycles * controller.period << " s)\n"
             << "final distance " << e.final_distance << " m, max foot slip " << e.max_foot_slip
             << " m, min support margin " << e.min_support_margin << " m\n"
-            << "the held leg vetoed part of the step in " << e.vetoed_cycles << " cycles\n"
+            << "the held leg vetoed part of the step in " << e.vetoed_cycles << " cycles; stall detours "
+            << e.detours << "\n"
             << "chatter " << m.chatter << " reversals/s per joint, worst joint " << m.chatter_worst_joint << "/s\n";
   if (std::isfinite(e.min_clearance_obstacles) || std::isfinite(e.min_clearance_self))
     std::cout << "min clearance to obstacles " << e.min_clearance_obstacles << " m, between the robot's bodies "

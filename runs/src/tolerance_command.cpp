@@ -185,12 +185,13 @@ std::string trials_csv(const Model& model, const std::vector<Trial>& trials) {
   std::ostringstream s;
   s.precision(10);
   s << "k,trial,failed,target_x,target_y,target_z,oracle,oracle_distance,oracle_start,outcome,cycles,final_distance,"
-       "vetoed_cycles,locked_motion,free_at_limit\n";
+       "vetoed_cycles,detours,locked_motion,free_at_limit\n";
   for (const Trial& t : trials)
     s << t.k << ',' << t.index << ',' << names(model, t.failed) << ',' << t.target.x() << ',' << t.target.y() << ','
       << t.target.z() << ',' << (t.oracle.reachable ? "reachable" : "unknown") << ',' << t.oracle.check.hand_distance
       << ',' << start_kind_name(t.oracle.start_kind) << ',' << outcome_name(t.episode.outcome) << ',' << t.episode.cycles
-      << ',' << t.episode.final_distance << ',' << t.episode.vetoed_cycles << ',' << t.locked_motion << ','
+      << ',' << t.episode.final_distance << ',' << t.episode.vetoed_cycles << ',' << t.episode.detours << ','
+      << t.locked_motion << ','
       << names(model, t.free_at_limit) << '\n';
   return s.str();
 }

@@ -25,6 +25,10 @@ struct EpisodeOptions {
   bool record = false;           // keep the per-cycle trace
 };
 
+// A hand that closes on its waypoint by less than this part of the distance still to go in a
+// stall window (at that pace it would need more than 20 windows) takes a detour while one is left.
+inline constexpr double kDetourPace = 0.05;
+
 // The state at the start of a cycle, before the agents step.
 struct CycleRecord {
   Eigen::VectorXd q;
@@ -35,6 +39,7 @@ struct CycleRecord {
   double com_distance = 0;
   double support_margin = 0;  // D1
   int waypoint = 0;           // the active waypoint: the task's first not yet passed
+  int detour = 0;             // the stall detour the hand is sent to instead (1: the first), 0: none
   double hand_speed = 0;      // m/s, over the step before this cycle
   // Under speed control: the desired speed for this cycle's step and the coefficients it is
   // taken with (K_s,i; in central mode all equal K_s). Empty without speed control.
@@ -59,6 +64,7 @@ struct Episode {
   double min_support_margin = 0;  // m, smallest D1 seen (0 without a support polygon)
   int vetoed_cycles = 0;          // cycles in which a held leg could not follow the whole step
   int speed_saturated_cycles = 0; // under speed control: cycles in which the desired speed was out of reach
+  int detours = 0;                // stall detours taken (Controller::stall_detours)
   // m, the smallest clearance seen to an obstacle and between the robot's own bodies (infinity:
   // nothing measured). Below 0 the episode ends as collided, a failure like fell.
   double min_clearance_obstacles = std::numeric_limits<double>::infinity();
@@ -71,10 +77,16 @@ struct Episode {
 using CycleObserver = std::function<void(const CycleState&)>;
 
 // The agents are attracted by the task's first waypoint not yet passed, the one CycleState's
-// shared target holds, keep clear of the task's obstacles (and of their own bodies where the
-// controller has self-collision pairs), at the task's speed profile (a minimum-jerk profile spreads the path from
-// the start hand through the waypoints over its duration); the observer sees the state once the
-// cycle's switch is made.
+// shared target holds, or by a detour from it: when the hand stalls short of the waypoint (or
+// closes on it slower than kDetourPace), it is sent to the waypoint plus the controller's next
+// stall detour until it passes within the switching radius of that point or stalls there, and then
+// back to the waypoint. A stall with no detour left ends the episode; a task with obstacles or a
+// speed profile takes none (there a slow hand is slowed on purpose, and a detour could take it
+// round the wrong side of an obstacle). The agents see only another shared target, as when a
+// waypoint is passed: none of them reads more. The agents keep clear of the task's obstacles (and
+// of their own bodies where the controller has self-collision pairs), at the task's speed profile
+// (a minimum-jerk profile spreads the path from the start hand through the waypoints over its
+// duration); the observer sees the state once the cycle's switch is made.
 Episode run_episode(const Model& model, const Controller& controller, const Eigen::VectorXd& q0,
                     const Task& task, const EpisodeOptions& options = {},
                     const CycleObserver& observe = nullptr);

@@ -21,6 +21,9 @@
 //            checked against each other (besides adjacent bodies and bodies that touch in the
 //            start posture, which never are). Without shapes, the URDF's primitive shapes are used
 //            (a mesh is skipped with a warning naming its link).
+//   "stall_detours": [[dx, dy, dz], ...] at most 16 offsets (m, world frame) from a waypoint the
+//            hand stalls short of: the episode sends the hand there first, one detour per stall
+//            (Controller::stall_detours, episode.hpp); none by default
 // Without a profile, or without soles, the URDF root link is the world frame, the hand (unless
 // named) is the end of the longest chain, and there is no balance objective: a fixed-base arm.
 //
@@ -56,12 +59,14 @@ struct Robot {
   std::string start_posture = "zero";
   Gains default_gains;
   CollisionModel collision;           // shapes and self-collision pairs (clearance.hpp)
+  std::vector<Vec3> stall_detours;    // Controller::stall_detours
   std::vector<std::string> warnings;  // one line each, for the user (a skipped mesh shape)
 };
 
 constexpr std::size_t kMaxSoles = 16;
 constexpr double kMaxGain = 1000;
 constexpr std::size_t kMaxBodyShapes = 1000;
+constexpr std::size_t kMaxStallDetours = 16;
 
 // Profiles (profile.cpp). "hrp2" is the built-in HRP-2; anything else is a URDF file; empty: the
 // profile's "urdf" (relative to the profile), else the built-in HRP-2. The profile, when given, is

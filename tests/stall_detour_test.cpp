@@ -1,0 +1,108 @@
+// Stall detours (episode.hpp, Controller::stall_detours): the hand is sent to a detour only where
+// the stall detector's window saw it close on its target by less than max(1 mm, kDetourPace of the
+// distance), each detour at most once and in the profile's order; while it is sent there the
+// agents' shared target is the waypoint plus that offset, and otherwise the waypoint. Trials of
+// `jointly tolerance` (seed 1, oracle-certified targets) that stalled without detours are reached
+// with them, on a held foot inside the polygon and with the locked joints still; a task with an
+// obstacle takes none.
+#include <jointly/core/collision.hpp>
+
+#include "support/hrp2_episodes.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+
+namespace jointly {
+namespace {
+
+const std::vector<Vec3>& profile_detours() { return testing::hrp2().robot.stall_detours; }
+
+Episode detour_episode(const Vec3& target, const std::vector<std::string>& failed, bool with_detours) {
+  const testing::Hrp2Stance& hrp2 = testing::hrp2();
+  Controller c = stance_controller(hrp2.robot, hrp2.q0, hrp2.robot.default_gains, joint_indices(hrp2.robot, failed, "test"));
+  if (!with_detours) c.stall_detours.clear();
+  EpisodeOptions options;
+  options.record = true;
+  return run_episode(hrp2.robot.model, c, hrp2.q0, point_task(target), options);
+}
+
+// Where the agents were attracted in a recorded cycle, from the record's detour alone.
+Vec3 expected_attractor(const Vec3& target, const CycleRecord& r) {
+  return r.detour == 0 ? target : Vec3(target + profile_detours()[r.detour - 1]);
+}
+
+// Before the first detour every window is 200 cycles long from cycle 0; the detour starts after
+// the first window that closed on the target too slowly, and no earlier.
+void expect_first_detour_where_the_window_was_slow(const Episode& e, const EpisodeOptions& options) {
+  const auto first = std::find_if(e.trace.begin(), e.trace.end(), [](const CycleRecord& r) { return r.detour > 0; });
+  ASSERT_NE(first, e.trace.end());
+  const auto switched_at = static_cast<int>(first - e.trace.begin()) - 1;  // the record before the switch
+  ASSERT_EQ(switched_at % options.stall_cycles, 0);
+  for (int c = options.stall_cycles; c <= switched_at; c += options.stall_cycles) {
+    const double distance = e.trace[c].target_distance;
+    const double progress = e.trace[c - options.stall_cycles].target_distance - distance;
+    const bool slow = progress < std::max(options.stall_progress, kDetourPace * distance);
+    EXPECT_EQ(slow, c == switched_at) << "window ending at cycle " << c;
+  }
+  EXPECT_EQ(first->detour, 1);
+}
+
+TEST(StallDetour, TheProfileGivesThem) { ASSERT_FALSE(profile_detours().empty()); }
+
+TEST(StallDetour, StalledTrialsAreReachedThroughDetours) {
+  struct Trial {
+    Vec3 target;
+    std::vector<std::string> failed;
+  };
+  const Trial trials[] = {
+      {{0.3162262274, -0.1764557753, 0.2573570892}, {"RLEG_JOINT2", "RARM_JOINT4"}},
+      {{0.2923123049, -0.1627051161, 0.3183815703}, {"RLEG_JOINT2", "LARM_JOINT3", "LARM_JOINT6"}},
+  };
+  const testing::Hrp2Stance& hrp2 = testing::hrp2();
+  for (const Trial& t : trials) {
+    const std::string what = std::to_string(t.failed.size()) + " locked";
+    const Episode without = detour_episode(t.target, t.failed, false);
+    EXPECT_EQ(without.outcome, Outcome::stalled) << what;  // not vacuous: a detour is needed
+    const Episode e = detour_episode(t.target, t.failed, true);
+    EXPECT_EQ(e.outcome, Outcome::reached) << what;
+    EXPECT_GE(e.detours, 1) << what;
+    expect_first_detour_where_the_window_was_slow(e, EpisodeOptions{});
+    int last_detour = 0;
+    for (std::size_t k = 0; k < e.trace.size(); ++k) {
+      const CycleRecord& r = e.trace[k];
+      ASSERT_NEAR(r.target_distance, (r.hand - expected_attractor(t.target, r)).norm(), 1e-12) << what << ", cycle " << k;
+      if (r.detour > 0) {
+        ASSERT_TRUE(r.detour == last_detour || r.detour == last_detour + 1) << what << ", cycle " << k;
+        last_detour = r.detour;
+      }
+      for (const std::string& name : t.failed)
+        ASSERT_NEAR(r.q[hrp2.joint(name)], hrp2.q0[hrp2.joint(name)], 1e-12) << what << ", " << name << ", cycle " << k;
+    }
+    EXPECT_EQ(last_detour, e.detours) << what;
+    EXPECT_GT(e.min_support_margin, 0.0) << what;
+    EXPECT_LT(e.max_foot_slip, 1e-3) << what;
+    EXPECT_LT(e.max_foot_tilt, 0.01) << what;
+  }
+}
+
+TEST(StallDetour, NoneWhereTheHandClosesOnItsTarget) {
+  const Episode e = detour_episode(Vec3(0.25, -0.15, 0.05), {}, true);
+  EXPECT_EQ(e.outcome, Outcome::reached);
+  EXPECT_EQ(e.detours, 0);
+}
+
+// The bar in front of the chest (the obstacle training scenario): the hand slides round it slower
+// than kDetourPace, which with detours allowed sent it round the wrong side until the cycle limit.
+TEST(StallDetour, NoneInATaskWithObstacles) {
+  Task task = point_task(Vec3(0.35, -0.2, 0.8));
+  task.obstacles.push_back(capsule(Vec3(0.22, -0.6, 0.74), Vec3(0.22, 0.0, 0.74), 0.02));
+  const Episode e = testing::hrp2().reach(task);
+  EXPECT_EQ(e.outcome, Outcome::reached);
+  EXPECT_EQ(e.detours, 0);
+  for (const CycleRecord& r : e.trace) ASSERT_EQ(r.detour, 0);
+}
+
+}  // namespace
+}  // namespace jointly
