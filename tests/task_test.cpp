@@ -141,7 +141,8 @@ TEST(PointTask, RunsBitForBitTheEpisodeOfAPointTarget) {
   const std::vector<std::vector<std::string>> failures = {{}, {"RARM_JOINT3"}, {"RARM_JOINT0", "RARM_JOINT1", "RARM_JOINT2", "RARM_JOINT3"}};
   for (const Vec3& target : {Vec3(0.25, -0.15, 0.05), Vec3(0.3, -0.3, 0.8), Vec3(0.6, -0.3, 1.3)}) {
     for (const auto& failed : failures) {
-      const Controller c = stance_controller(robot, hrp2().q0, robot.default_gains, joint_indices(robot, failed, "test"));
+      Controller c = stance_controller(robot, hrp2().q0, robot.default_gains, joint_indices(robot, failed, "test"));
+      c.stall_detours.clear();  // the old loop ended at a stall (tests/stall_detour_test.cpp has what follows one now)
       EpisodeOptions options;
       options.record = true;
       options.max_cycles = 1500;
