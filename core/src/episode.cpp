@@ -71,21 +71,24 @@ Episode run_episode(const Model& model, const Controller& controller, const Eige
   // waypoint, then through the others.
   const double speed_path = (world_point(model, state.kinematics, controller.hand) - task.waypoints[0]).norm() + beyond[0];
   e.min_support_margin = std::numeric_limits<double>::infinity();
-  // The stall detector's window: where it started, and the distance it watches then (to the
-  // detour during one, else the distance still to go).
+  // What the stall detector watches: the distance to the detour during one, else the distance
+  // still to go; and its window, where it started and that distance then.
+  const auto watched = [&] { return shared.target_distance + (detour ? 0.0 : beyond[active]); };
   int window_start = 0;
   double watched_at_start = std::numeric_limits<double>::infinity();
   const auto head_for = [&](const Vec3& attractor) {
     retarget(model, state.kinematics, attractor, state.agents);
     window_start = e.cycles;
-    watched_at_start = shared.target_distance + (detour ? 0.0 : beyond[active]);
+    watched_at_start = watched();
   };
   for (e.cycles = 0;; ++e.cycles) {
     sense(model, controller, detour ? *detour : task.waypoints[active], state);
-    if (detour && shared.target_distance < task.switch_radius) {
-      detour.reset();
-      head_for(task.waypoints[active]);
-    } else if (const std::size_t next = first_not_passed(task, active, shared.hand); !detour && next != active) {
+    if (detour) {
+      if (shared.target_distance < task.switch_radius) {
+        detour.reset();
+        head_for(task.waypoints[active]);
+      }
+    } else if (const std::size_t next = first_not_passed(task, active, shared.hand); next != active) {
       active = next;
       retarget(model, state.kinematics, task.waypoints[active], state.agents);  // this cycle's step already heads for it
     }
@@ -95,7 +98,7 @@ Episode run_episode(const Model& model, const Controller& controller, const Eige
       adapt_speed(controller, state);
     }
     if (observe) observe(state);
-    if (options.record) e.trace.push_back(record_of(state, active, e.detours * detour.has_value()));
+    if (options.record) e.trace.push_back(record_of(state, active, detour ? e.detours : 0));
     track_feet(state.holds, e);
     if (shared.balance) e.min_support_margin = std::min(e.min_support_margin, shared.support.edge_distance);
     const double to_waypoint = detour ? (shared.hand - task.waypoints[active]).norm() : shared.target_distance;
@@ -119,15 +122,15 @@ Episode run_episode(const Model& model, const Controller& controller, const Eige
       break;
     }
     if (e.cycles == 0 || e.cycles == window_start + options.stall_cycles) {
-      const double watched = detour ? shared.target_distance : e.final_distance;
-      const double progress = watched_at_start - watched;
+      const double distance = watched();
+      const double progress = watched_at_start - distance;
       const bool detour_left = detours_allowed && !detour && e.detours < static_cast<int>(controller.stall_detours.size());
       window_start = e.cycles;
-      watched_at_start = watched;
+      watched_at_start = distance;
       if (detour && progress < options.stall_progress) {
         detour.reset();
         head_for(task.waypoints[active]);
-      } else if (detour_left && progress < std::max(options.stall_progress, kDetourPace * watched)) {
+      } else if (detour_left && progress < std::max(options.stall_progress, kDetourPace * distance)) {
         detour = task.waypoints[active] + controller.stall_detours[e.detours++];
         head_for(*detour);
       } else if (progress < options.stall_progress) {
