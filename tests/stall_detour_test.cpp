@@ -1,10 +1,10 @@
 // Stall detours (episode.hpp, Controller::stall_detours): the hand is sent to a detour only where
 // the stall detector's window saw it close on its target by less than max(1 mm, kDetourPace of the
 // distance), each detour at most once and in the profile's order; while it is sent there the
-// agents' shared target is the waypoint plus that offset, and otherwise the waypoint. Trials of
+// agents' shared target is the target plus that offset, and otherwise the target. Trials of
 // `jointly tolerance` (seed 1, oracle-certified targets) that stalled without detours are reached
 // with them, on a held foot inside the polygon and with the locked joints still; a task with an
-// obstacle takes none.
+// obstacle takes none, nor does a stall short of a task's first waypoint.
 #include <jointly/core/collision.hpp>
 
 #include "support/hrp2_episodes.hpp"
@@ -102,6 +102,17 @@ TEST(StallDetour, NoneInATaskWithObstacles) {
   EXPECT_EQ(e.outcome, Outcome::reached);
   EXPECT_EQ(e.detours, 0);
   for (const CycleRecord& r : e.trace) ASSERT_EQ(r.detour, 0);
+}
+
+// A first waypoint out of reach, 1.5 m in front: the hand stalls short of it, and a detour there
+// would leave the path the task asks for.
+TEST(StallDetour, NoneShortOfAnEarlierWaypoint) {
+  Task task;
+  task.waypoints = {Vec3(1.5, -0.2, 0.8), Vec3(0.3, -0.3, 0.8)};
+  const Episode e = testing::hrp2().reach(task);
+  EXPECT_EQ(e.outcome, Outcome::stalled);
+  EXPECT_EQ(e.waypoints_passed, 0);
+  EXPECT_EQ(e.detours, 0);
 }
 
 }  // namespace

@@ -124,7 +124,8 @@ Episode run_episode(const Model& model, const Controller& controller, const Eige
     if (e.cycles == 0 || e.cycles == window_start + options.stall_cycles) {
       const double distance = watched();
       const double progress = watched_at_start - distance;
-      const bool detour_left = detours_allowed && !detour && e.detours < static_cast<int>(controller.stall_detours.size());
+      const bool detour_left = detours_allowed && active == last && !detour &&
+                               e.detours < static_cast<int>(controller.stall_detours.size());
       window_start = e.cycles;
       watched_at_start = distance;
       if (detour && progress < options.stall_progress) {

@@ -30,9 +30,9 @@ struct Controller {
   double period = 0.005;        // s
   CollisionModel collision;     // the bodies' shapes and self-collision pairs (none: no clearance objective)
   ClearanceOptions clearance;
-  // m, world frame: where the episode runner sends the hand when it stalls short of a waypoint,
-  // as offsets from that waypoint, one per stall in this order (episode.hpp). None: a stall ends
-  // the episode.
+  // m, world frame: where the episode runner sends the hand when it stalls short of its target,
+  // as offsets from the target, one per stall in this order (episode.hpp). None: a stall ends the
+  // episode.
   std::vector<Vec3> stall_detours;
 };
 

@@ -77,12 +77,13 @@ struct Episode {
 using CycleObserver = std::function<void(const CycleState&)>;
 
 // The agents are attracted by the task's first waypoint not yet passed, the one CycleState's
-// shared target holds, or by a detour from it: when the hand stalls short of the waypoint (or
-// closes on it slower than kDetourPace), it is sent to the waypoint plus the controller's next
-// stall detour until it passes within the switching radius of that point or stalls there, and then
-// back to the waypoint. A stall with no detour left ends the episode; a task with obstacles or a
-// speed profile takes none (there a slow hand is slowed on purpose, and a detour could take it
-// round the wrong side of an obstacle). The agents see only another shared target, as when a
+// shared target holds, or by a detour from the target: when the hand stalls short of the task's
+// last waypoint (or closes on it slower than kDetourPace), it is sent to the target plus the
+// controller's next stall detour until it passes within the switching radius of that point or
+// stalls there, and then back to the target. A stall with no detour left, or short of an earlier
+// waypoint (a detour would leave the path the task asks for), ends the episode; a task with
+// obstacles or a speed profile takes none (there a slow hand is slowed on purpose, and a detour
+// could take it round the wrong side of an obstacle). The agents see only another shared target, as when a
 // waypoint is passed: none of them reads more. The agents keep clear of the task's obstacles (and
 // of their own bodies where the controller has self-collision pairs), at the task's speed profile
 // (a minimum-jerk profile spreads the path from the start hand through the waypoints over its

@@ -21,7 +21,7 @@
 //            checked against each other (besides adjacent bodies and bodies that touch in the
 //            start posture, which never are). Without shapes, the URDF's primitive shapes are used
 //            (a mesh is skipped with a warning naming its link).
-//   "stall_detours": [[dx, dy, dz], ...] at most 16 offsets (m, world frame) from a waypoint the
+//   "stall_detours": [[dx, dy, dz], ...] at most 16 offsets (m, world frame) from a target the
 //            hand stalls short of: the episode sends the hand there first, one detour per stall
 //            (Controller::stall_detours, episode.hpp); none by default
 // Without a profile, or without soles, the URDF root link is the world frame, the hand (unless
