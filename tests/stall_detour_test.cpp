@@ -6,10 +6,12 @@
 // with them, on a held foot inside the polygon and with the locked joints still; a task with an
 // obstacle takes none, nor does a stall short of a task's first waypoint.
 #include <jointly/core/collision.hpp>
+#include <jointly/robots/builtin.hpp>
 
 #include "support/hrp2_episodes.hpp"
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -49,7 +51,14 @@ void expect_first_detour_where_the_window_was_slow(const Episode& e, const Episo
   EXPECT_EQ(first->detour, 1);
 }
 
-TEST(StallDetour, TheProfileGivesThem) { ASSERT_FALSE(profile_detours().empty()); }
+// The built-in profile's offsets, read back in their order: the first one is the test's.
+TEST(StallDetour, TheProfileGivesThemInOrder) {
+  const nlohmann::json listed = nlohmann::json::parse(builtin_hrp2_profile())["stall_detours"];
+  ASSERT_FALSE(listed.empty());
+  ASSERT_EQ(profile_detours().size(), listed.size());
+  for (std::size_t k = 0; k < listed.size(); ++k)
+    for (int a = 0; a < 3; ++a) EXPECT_EQ(profile_detours()[k][a], listed[k][a].get<double>()) << "detour " << k;
+}
 
 TEST(StallDetour, StalledTrialsAreReachedThroughDetours) {
   struct Trial {
