@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 
@@ -111,6 +112,28 @@ TEST_F(ToleranceCli, TinyRunIsTheSameOnOneAndTwoThreadsAndItsCurveAddsUp) {
     const double half = z / (1 + z * z / n) * std::sqrt(p * (1 - p) / n + z * z / (4 * n * n));
     EXPECT_NEAR(std::stod(curve[r][6]), std::max(0.0, centre - half), 1e-8);
     EXPECT_NEAR(std::stod(curve[r][7]), std::min(1.0, centre + half), 1e-8);
+  }
+}
+
+// trials.csv holds each target to the last bit: `reach` on it, with the trial's failures and the
+// self-collision objective off as in `tolerance`, runs the trial's own episode. (Printed to ten
+// digits, the 2059-cycle trial of this run ended otherwise.)
+TEST_F(ToleranceCli, EveryTrialReplaysThroughReach) {
+  const CliResult r = run("tolerance --targets 4 --k 5 --trials 4 --seed 9 --out " + (dir / "run").string());
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto t = rows_of(slurp(dir / "run" / "trials.csv"));
+  ASSERT_EQ(t.size(), 1u + 4);
+  for (std::size_t row = 1; row < t.size(); ++row) {
+    std::string failed = t[row][2];
+    std::replace(failed.begin(), failed.end(), ';', ',');
+    const CliResult replay = run("reach --target " + t[row][3] + " " + t[row][4] + " " + t[row][5] +
+                                 " --self-collision off --json" + (failed.empty() ? "" : " --fail " + failed));
+    ASSERT_EQ(replay.status, 0) << replay.err;
+    const auto j = nlohmann::json::parse(replay.out);
+    EXPECT_EQ(j["outcome"], t[row][9]) << "trial " << row;
+    EXPECT_EQ(j["cycles"].get<int>(), std::stoi(t[row][10])) << "trial " << row;
+    const double distance = std::stod(t[row][11]);
+    EXPECT_NEAR(j["final_distance"].get<double>(), distance, 1e-9 * std::max(1.0, distance)) << "trial " << row;
   }
 }
 

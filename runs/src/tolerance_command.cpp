@@ -35,6 +35,7 @@
 #include <filesystem>
 #include <iomanip>
 #include <iostream>
+#include <limits>
 #include <memory>
 #include <mutex>
 #include <random>
@@ -186,9 +187,13 @@ std::string trials_csv(const Model& model, const std::vector<Trial>& trials) {
   s.precision(10);
   s << "k,trial,failed,target_x,target_y,target_z,oracle,oracle_distance,oracle_start,outcome,cycles,final_distance,"
        "vetoed_cycles,detours,locked_motion,free_at_limit\n";
+  // The targets to the last bit, so that `reach --target X Y Z --fail ...` replays a trial exactly
+  // (neighbouring targets can end a centimetre apart).
+  constexpr int kExact = std::numeric_limits<double>::max_digits10;
   for (const Trial& t : trials)
-    s << t.k << ',' << t.index << ',' << names(model, t.failed) << ',' << t.target.x() << ',' << t.target.y() << ','
-      << t.target.z() << ',' << (t.oracle.reachable ? "reachable" : "unknown") << ',' << t.oracle.check.hand_distance
+    s << t.k << ',' << t.index << ',' << names(model, t.failed) << ',' << std::setprecision(kExact) << t.target.x()
+      << ',' << t.target.y() << ',' << t.target.z() << std::setprecision(10) << ','
+      << (t.oracle.reachable ? "reachable" : "unknown") << ',' << t.oracle.check.hand_distance
       << ',' << start_kind_name(t.oracle.start_kind) << ',' << outcome_name(t.episode.outcome) << ',' << t.episode.cycles
       << ',' << t.episode.final_distance << ',' << t.episode.vetoed_cycles << ',' << t.episode.detours << ','
       << t.locked_motion << ','
