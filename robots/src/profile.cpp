@@ -127,7 +127,8 @@ void read_stall_detours(const ProfileSource& p, Robot& robot) {
   const std::string where = key_path(p.where, "stall_detours");
   if (array(*it, where, "stall_detours").size() > kMaxStallDetours)
     throw InputError(where + ": at most " + std::to_string(kMaxStallDetours) + " detours, got " + std::to_string(it->size()));
-  for (std::size_t k = 0; k < it->size(); ++k) robot.stall_detours.push_back(vec3((*it)[k], key_path(where, "[" + std::to_string(k) + "]")));
+  for (std::size_t k = 0; k < it->size(); ++k)
+    robot.stall_detours.push_back(vec3((*it)[k], key_path(where, "[" + std::to_string(k) + "]")));
 }
 
 // Floor z = 0 at the root sole, axes of the root sole, origin midway between the sole centres.

@@ -25,8 +25,8 @@ struct EpisodeOptions {
   bool record = false;           // keep the per-cycle trace
 };
 
-// A hand that closes on its waypoint by less than this part of the distance still to go in a
-// stall window (at that pace it would need more than 20 windows) takes a detour while one is left.
+// A hand that closes on its target by less than this part of the distance in a stall window (at
+// that pace it would need more than 20 windows) takes a detour while one is left.
 inline constexpr double kDetourPace = 0.05;
 
 // The state at the start of a cycle, before the agents step.
@@ -83,11 +83,11 @@ using CycleObserver = std::function<void(const CycleState&)>;
 // stalls there, and then back to the target. A stall with no detour left, or short of an earlier
 // waypoint (a detour would leave the path the task asks for), ends the episode; a task with
 // obstacles or a speed profile takes none (there a slow hand is slowed on purpose, and a detour
-// could take it round the wrong side of an obstacle). The agents see only another shared target, as when a
-// waypoint is passed: none of them reads more. The agents keep clear of the task's obstacles (and
-// of their own bodies where the controller has self-collision pairs), at the task's speed profile
-// (a minimum-jerk profile spreads the path from the start hand through the waypoints over its
-// duration); the observer sees the state once the cycle's switch is made.
+// could take it round the wrong side of an obstacle). The agents see only another shared target,
+// as when a waypoint is passed: none of them reads more. The agents keep clear of the task's
+// obstacles (and of their own bodies where the controller has self-collision pairs), at the
+// task's speed profile (a minimum-jerk profile spreads the path from the start hand through the
+// waypoints over its duration); the observer sees the state once the cycle's switch is made.
 Episode run_episode(const Model& model, const Controller& controller, const Eigen::VectorXd& q0,
                     const Task& task, const EpisodeOptions& options = {},
                     const CycleObserver& observe = nullptr);
