@@ -126,8 +126,6 @@ Episode run_episode(const Model& model, const Controller& controller, const Eige
       const double progress = watched_at_start - distance;
       const bool detour_left = detours_allowed && active == last && !detour &&
                                e.detours < static_cast<int>(controller.stall_detours.size());
-      window_start = e.cycles;
-      watched_at_start = distance;
       if (detour && progress < options.stall_progress) {
         detour.reset();
         head_for(task.waypoints[active]);
@@ -137,6 +135,9 @@ Episode run_episode(const Model& model, const Controller& controller, const Eige
       } else if (progress < options.stall_progress) {
         e.outcome = Outcome::stalled;
         break;
+      } else {
+        window_start = e.cycles;  // the next window, from here
+        watched_at_start = distance;
       }
     }
     e.speed_saturated_cycles += state.speed.saturated;
