@@ -51,6 +51,38 @@ void expect_first_detour_where_the_window_was_slow(const Episode& e, const Episo
   EXPECT_EQ(first->detour, 1);
 }
 
+// Every detour ends where the rule says: at the first cycle that finds the hand within the switching
+// radius of its point, or at the end of the first of its 200-cycle windows that closed on that point
+// by less than max(1 mm, kDetourPace of the distance), and no earlier. Returns how many ended at a
+// window that still closed on it by a millimetre or more: crawls, which a detour ended only by a
+// stall would have gone on with.
+int expect_detours_end_where_the_rule_says(const Episode& e, const Vec3& target, const EpisodeOptions& options,
+                                           double switch_radius) {
+  int crawls_ended = 0;
+  const auto size = static_cast<int>(e.trace.size());
+  for (int first = 1; first < size; ++first) {
+    const int detour = e.trace[first].detour;
+    if (detour == 0 || e.trace[first - 1].detour == detour) continue;
+    int last = first;
+    while (last + 1 < size && e.trace[last + 1].detour == detour) ++last;
+    const Vec3 point = target + profile_detours()[detour - 1];
+    const auto distance = [&](int c) { return (e.trace[c].hand - point).norm(); };
+    const std::string what = "detour " + std::to_string(detour) + " from cycle " + std::to_string(first);
+    for (int c = first; c <= last; ++c) EXPECT_GE(distance(c), switch_radius) << what << ", cycle " << c;
+    bool ended_by_window = false;
+    for (int end = first - 1 + options.stall_cycles; end <= last; end += options.stall_cycles) {
+      const double progress = distance(end - options.stall_cycles) - distance(end);
+      const bool slow = progress < std::max(options.stall_progress, kDetourPace * distance(end));
+      EXPECT_EQ(slow, end == last) << what << ", window ending at cycle " << end;
+      ended_by_window = slow;
+      crawls_ended += slow && progress >= options.stall_progress;
+    }
+    if (last + 1 < size) EXPECT_TRUE(ended_by_window || distance(last + 1) < switch_radius) << what;
+    first = last;
+  }
+  return crawls_ended;
+}
+
 // The built-in profile's offsets, read back in their order: the first one is the test's.
 TEST(StallDetour, TheProfileGivesThemInOrder) {
   const nlohmann::json listed = nlohmann::json::parse(builtin_hrp2_profile())["stall_detours"];
@@ -78,6 +110,7 @@ TEST(StallDetour, StalledTrialsAreReachedThroughDetours) {
     EXPECT_EQ(e.outcome, Outcome::reached) << what;
     EXPECT_GE(e.detours, 1) << what;
     expect_first_detour_where_the_window_was_slow(e, EpisodeOptions{});
+    expect_detours_end_where_the_rule_says(e, t.target, EpisodeOptions{}, point_task(t.target).switch_radius);
     int last_detour = 0;
     for (std::size_t k = 0; k < e.trace.size(); ++k) {
       const CycleRecord& r = e.trace[k];
@@ -94,6 +127,17 @@ TEST(StallDetour, StalledTrialsAreReachedThroughDetours) {
     EXPECT_LT(e.max_foot_slip, 1e-3) << what;
     EXPECT_LT(e.max_foot_tilt, 0.01) << what;
   }
+}
+
+// A tolerance trial (seed 1, k = 3) whose second detour closes on its point by 8 mm in its second
+// window, under 5 % of the 19 cm still to go: it ends there, and the third detour follows, where a
+// detour ended only by a stall crawled on towards its point until the cycle limit.
+TEST(StallDetour, ADetourThatCrawlsEnds) {
+  const Vec3 target(0.17849934381290325, -0.035440252172594278, 0.16406653276808003);
+  const Episode e = detour_episode(target, {"RLEG_JOINT3", "RLEG_JOINT2", "LARM_JOINT0"}, true);
+  EXPECT_NE(e.outcome, Outcome::cycle_limit);
+  EXPECT_EQ(e.detours, static_cast<int>(profile_detours().size()));
+  EXPECT_GE(expect_detours_end_where_the_rule_says(e, target, EpisodeOptions{}, point_task(target).switch_radius), 1);
 }
 
 TEST(StallDetour, NoneWhereTheHandClosesOnItsTarget) {

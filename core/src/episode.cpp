@@ -126,10 +126,11 @@ Episode run_episode(const Model& model, const Controller& controller, const Eige
       const double progress = watched_at_start - distance;
       const bool detour_left = detours_allowed && active == last && !detour &&
                                e.detours < static_cast<int>(controller.stall_detours.size());
-      if (detour && progress < options.stall_progress) {
+      const bool slow = progress < std::max(options.stall_progress, kDetourPace * distance);
+      if (detour && slow) {
         detour.reset();
         head_for(task.waypoints[active]);
-      } else if (detour_left && progress < std::max(options.stall_progress, kDetourPace * distance)) {
+      } else if (detour_left && slow) {
         detour = task.waypoints[active] + controller.stall_detours[e.detours++];
         head_for(*detour);
       } else if (progress < options.stall_progress) {

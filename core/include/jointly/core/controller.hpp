@@ -69,7 +69,9 @@ void adapt_speed(const Controller& controller, CycleState& state);
 // clearance objective's zone (lambda > 0).
 inline constexpr double kStallSpeed = 0.002;  // m/s; an episode stalls below 1 mm in 200 cycles (1 s)
 inline constexpr double kZoneNarrowing = 0.95;
-inline constexpr double kNarrowestBalanceZone = 0.2;
+// At 0.1 the COM objective waits until about 1 cm from the edge, and one full-speed step of every
+// agent (as when a detour turns back) crossed it: a tolerance trial fell.
+inline constexpr double kNarrowestBalanceZone = 0.15;
 
 // Eq. 4 for every agent that is neither locked nor in a held leg, multiplied by the agent's speed
 // coefficient K_s,i (1 without speed control), with the clearance objective taking the part lambda

@@ -26,7 +26,8 @@ struct EpisodeOptions {
 };
 
 // A hand that closes on its target by less than this part of the distance in a stall window (at
-// that pace it would need more than 20 windows) takes a detour while one is left.
+// that pace it would need more than 20 windows) takes a detour while one is left; on a detour, it
+// turns back to the target.
 inline constexpr double kDetourPace = 0.05;
 
 // The state at the start of a cycle, before the agents step.
@@ -80,7 +81,9 @@ using CycleObserver = std::function<void(const CycleState&)>;
 // shared target holds, or by a detour from the target: when the hand stalls short of the task's
 // last waypoint (or closes on it slower than kDetourPace), it is sent to the target plus the
 // controller's next stall detour until it passes within the switching radius of that point or
-// stalls there, and then back to the target. A stall with no detour left, or short of an earlier
+// closes on it slower than kDetourPace (a detour is there to leave the stall's posture, not to
+// reach its point: crawling on, it spent what was left of the episode), and then back to the
+// target. A stall with no detour left, or short of an earlier
 // waypoint (a detour would leave the path the task asks for), ends the episode; a task with
 // obstacles or a speed profile takes none (there a slow hand is slowed on purpose, and a detour
 // could take it round the wrong side of an obstacle). The agents see only another shared target,
