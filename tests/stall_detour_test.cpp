@@ -1,7 +1,8 @@
 // Stall detours (episode.hpp, Controller::stall_detours): the hand is sent to a detour only where
 // the stall detector's window saw it close on its target by less than max(1 mm, kDetourPace of the
-// distance), each detour at most once and in the profile's order; while it is sent there the
-// agents' shared target is the target plus that offset, and otherwise the target. Trials of
+// distance), each detour at most once and in the profile's order, until the hand is within the
+// switching radius of its point or a window closes on that point as slowly; while it is sent there
+// the agents' shared target is the target plus that offset, and otherwise the target. Trials of
 // `jointly tolerance` (seed 1, oracle-certified targets) that stalled without detours are reached
 // with them, on a held foot inside the polygon and with the locked joints still; a task with an
 // obstacle takes none, nor does a stall short of a task's first waypoint.
