@@ -36,6 +36,12 @@ Vec3 expected_attractor(const Vec3& target, const CycleRecord& r) {
   return r.detour == 0 ? target : Vec3(target + profile_detours()[r.detour - 1]);
 }
 
+// Whether a window that closed on its attractor by `progress`, ending `distance` from it, is one the
+// rule answers (a detour taken, or one ended): less than max(1 mm, kDetourPace of the distance).
+bool window_is_slow(double progress, double distance, const EpisodeOptions& options) {
+  return progress < std::max(options.stall_progress, kDetourPace * distance);
+}
+
 // Before the first detour every window is 200 cycles long from cycle 0; the detour starts after
 // the first window that closed on the target too slowly, and no earlier.
 void expect_first_detour_where_the_window_was_slow(const Episode& e, const EpisodeOptions& options) {
@@ -46,8 +52,7 @@ void expect_first_detour_where_the_window_was_slow(const Episode& e, const Episo
   for (int c = options.stall_cycles; c <= switched_at; c += options.stall_cycles) {
     const double distance = e.trace[c].target_distance;
     const double progress = e.trace[c - options.stall_cycles].target_distance - distance;
-    const bool slow = progress < std::max(options.stall_progress, kDetourPace * distance);
-    EXPECT_EQ(slow, c == switched_at) << "window ending at cycle " << c;
+    EXPECT_EQ(window_is_slow(progress, distance, options), c == switched_at) << "window ending at cycle " << c;
   }
   EXPECT_EQ(first->detour, 1);
 }
@@ -73,7 +78,7 @@ int expect_detours_end_where_the_rule_says(const Episode& e, const Vec3& target,
     bool ended_by_window = false;
     for (int end = first - 1 + options.stall_cycles; end <= last; end += options.stall_cycles) {
       const double progress = distance(end - options.stall_cycles) - distance(end);
-      const bool slow = progress < std::max(options.stall_progress, kDetourPace * distance(end));
+      const bool slow = window_is_slow(progress, distance(end), options);
       EXPECT_EQ(slow, end == last) << what << ", window ending at cycle " << end;
       ended_by_window = slow;
       crawls_ended += slow && progress >= options.stall_progress;

@@ -83,10 +83,10 @@ using CycleObserver = std::function<void(const CycleState&)>;
 // controller's next stall detour until it passes within the switching radius of that point or
 // closes on it slower than kDetourPace (a detour is there to leave the stall's posture, not to
 // reach its point: crawling on, it spent what was left of the episode), and then back to the
-// target. A stall with no detour left, or short of an earlier
-// waypoint (a detour would leave the path the task asks for), ends the episode; a task with
-// obstacles or a speed profile takes none (there a slow hand is slowed on purpose, and a detour
-// could take it round the wrong side of an obstacle). The agents see only another shared target,
+// target. A stall with no detour left, or short of an earlier waypoint (a detour would leave the
+// path the task asks for), ends the episode; a task with obstacles or a speed profile takes none
+// (there a slow hand is slowed on purpose, and a detour could take it round the wrong side of an
+// obstacle). The agents see only another shared target,
 // as when a waypoint is passed: none of them reads more. The agents keep clear of the task's
 // obstacles (and of their own bodies where the controller has self-collision pairs), at the
 // task's speed profile (a minimum-jerk profile spreads the path from the start hand through the
