@@ -1,10 +1,11 @@
 // The balance zone (controller.hpp, SharedState::balance_zone): the approach speed every agent
 // reads is the moving average of the shared target distance's decrease, recomputed here from the
-// distances an episode hands its observer; the zone narrows in exactly the cycles after one whose
-// approach speed was below kStallSpeed with no body within the clearance zone (no speed control
-// here), by kZoneNarrowing down to kNarrowestBalanceZone; a hand that never stalls keeps the zone
-// at 1 (so eq. 4 blends as before); and where it narrows, the targets that stalled with the zone
-// at 1 are reached on a held foot, inside the support polygon.
+// distances an episode hands its observer (not across a stall detour's change of target); the
+// zone narrows in exactly the cycles after one whose approach speed was below kStallSpeed, or
+// below its target distance over kArrivalHorizon, with no body within the clearance zone (no
+// speed control here), by kZoneNarrowing down to kNarrowestBalanceZone; a hand that never slows
+// keeps the zone at 1 (so eq. 4 blends as before); and where it narrows, the targets that stalled
+// or crawled with the old rules are reached on a held foot, inside the support polygon.
 #include <jointly/core/controller.hpp>
 
 #include "support/hrp2_episodes.hpp"
@@ -21,6 +22,7 @@ namespace {
 const double kEpisodePeriod = Controller{}.period;
 
 struct ZoneSample {
+  Vec3 target = Vec3::Zero();  // the shared target: a stall detour's point while one lasts
   double target_distance = 0;
   double approach_speed = 0;
   double balance_zone = 0;
@@ -31,7 +33,7 @@ std::vector<ZoneSample> watch(const Vec3& target, const std::vector<std::string>
   std::vector<ZoneSample> samples;
   const auto observe = [&samples](const CycleState& s) {
     const SharedState& shared = s.agents.shared;
-    samples.push_back({shared.target_distance, shared.approach_speed, shared.balance_zone, s.clearance.priority > 0});
+    samples.push_back({shared.target, shared.target_distance, shared.approach_speed, shared.balance_zone, s.clearance.priority > 0});
   };
   episode = testing::hrp2().reach(point_task(target), joint_indices(testing::hrp2().robot, failed, "test"), observe);
   return samples;
@@ -44,11 +46,20 @@ void expect_rule_followed(const std::vector<ZoneSample>& samples, double period)
   EXPECT_EQ(samples[0].balance_zone, 1.0);
   double approach = (samples[0].target_distance - samples[1].target_distance) / period;
   for (std::size_t k = 1; k < samples.size(); ++k) {
+    const double before = samples[k - 1].balance_zone;
+    const double narrowed = std::max(kNarrowestBalanceZone, before * kZoneNarrowing);
+    if (samples[k].target != samples[k - 1].target) {
+      // A detour began or ended after cycle k - 1 was observed: its step and cycle k's average
+      // read the distance to the new target, which no observer sees. Take up the average again.
+      approach = samples[k].approach_speed;
+      ASSERT_TRUE(samples[k].balance_zone == before || samples[k].balance_zone == narrowed) << "cycle " << k;
+      continue;
+    }
     if (k > 1) approach += ((samples[k - 1].target_distance - samples[k].target_distance) / period - approach) / kApproachCycles;
     ASSERT_NEAR(samples[k].approach_speed, approach, 1e-9 * std::max(1.0, std::abs(approach))) << "cycle " << k;
-    const double before = samples[k - 1].balance_zone;
-    const bool stalled = samples[k - 1].approach_speed < kStallSpeed && !samples[k - 1].slowed_by_clearance;
-    const double expected = stalled ? std::max(kNarrowestBalanceZone, before * kZoneNarrowing) : before;
+    const double slow = std::max(kStallSpeed, samples[k - 1].target_distance / kArrivalHorizon);
+    const bool stalled = samples[k - 1].approach_speed < slow && !samples[k - 1].slowed_by_clearance;
+    const double expected = stalled ? narrowed : before;
     ASSERT_EQ(samples[k].balance_zone, expected) << "cycle " << k;
   }
 }
@@ -85,6 +96,24 @@ TEST(BalanceZone, NarrowsOnlyInAStallAndThenTheTargetIsReached) {
     EXPECT_LT(e.max_foot_slip, 1e-3) << what;
     EXPECT_LT(e.max_foot_tilt, 0.01) << what;
   }
+}
+
+// A seed 1, k = 1 trial of `jointly tolerance` (oracle-certified from the start posture) whose hand
+// crawled at 3-5 mm/s, never below kStallSpeed in its last 5 s, and ran to the cycle limit 1.45 cm
+// short while the zone narrowed on stalls alone. The zone must narrow in a cycle whose approach
+// speed is above kStallSpeed (the crawl rule itself), and the target is then reached.
+TEST(BalanceZone, NarrowsWhileTheHandCrawlsAndThenTheTargetIsReached) {
+  Episode e;
+  const std::vector<ZoneSample> samples = watch({0.38419102821564605, -0.31457452500729166, 0.18365895375271074}, {"RLEG_JOINT2"}, e);
+  expect_rule_followed(samples, kEpisodePeriod);
+  bool narrowed_in_a_crawl = false;
+  for (std::size_t k = 1; k < samples.size(); ++k)
+    narrowed_in_a_crawl |= samples[k].balance_zone < samples[k - 1].balance_zone && samples[k - 1].approach_speed >= kStallSpeed;
+  EXPECT_TRUE(narrowed_in_a_crawl);
+  EXPECT_EQ(e.outcome, Outcome::reached);
+  EXPECT_GT(e.min_support_margin, 0.0);
+  EXPECT_LT(e.max_foot_slip, 1e-3);
+  EXPECT_LT(e.max_foot_tilt, 0.01);
 }
 
 }  // namespace

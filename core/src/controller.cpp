@@ -64,10 +64,13 @@ double target_share(const SupportGeometry& g, double zone) {
 // the speed law, or slowed by the clearance objective) a slow hand is no stall, and narrowing there
 // only added chatter (the obstacle training scenario's mean 1.43 -> 1.61) and energy (speed
 // training 197 -> 237 J). The zone never widens back within an episode, so that it cannot cycle
-// with the stall it answers.
+// with the stall it answers. A hand that crawls (it would need more than kArrivalHorizon at its
+// approach speed) is stalled too: such hands ran to the cycle limit 1.5-2 cm short, with the COM
+// still centimetres inside the edge.
 void narrow_balance_zone(const CycleState& state, SharedState& shared) {
   const bool paced = state.speed.active || state.clearance.priority > 0;
-  if (shared.approach_speed < kStallSpeed && !paced)
+  const double slow = std::max(kStallSpeed, shared.target_distance / kArrivalHorizon);
+  if (shared.approach_speed < slow && !paced)
     shared.balance_zone = std::max(kNarrowestBalanceZone, shared.balance_zone * kZoneNarrowing);
 }
 

@@ -64,10 +64,11 @@ void sense(const Model& model, const Controller& controller, const Vec3& target,
 void adapt_speed(const Controller& controller, CycleState& state);
 
 // The balance zone (SharedState::balance_zone) narrows by kZoneNarrowing a cycle, down to
-// kNarrowestBalanceZone, in every cycle whose approach speed is below kStallSpeed, unless
-// something slows the hand on purpose: hand speed control, or a body or obstacle within the
-// clearance objective's zone (lambda > 0).
+// kNarrowestBalanceZone, in every cycle whose approach speed is below kStallSpeed or below the
+// target distance over kArrivalHorizon, unless something slows the hand on purpose: hand speed
+// control, or a body or obstacle within the clearance objective's zone (lambda > 0).
 inline constexpr double kStallSpeed = 0.002;  // m/s; an episode stalls below 1 mm in 200 cycles (1 s)
+inline constexpr double kArrivalHorizon = 5;  // s; a quarter of the 20 s cycle limit
 inline constexpr double kZoneNarrowing = 0.95;
 // At 0.1 the COM objective waits until about 1 cm from the edge, and one full-speed step of every
 // agent (as when a detour turns back) crossed it: a tolerance trial fell.
