@@ -3,7 +3,7 @@
 // held foot (the hold reshapes the hips' step: hold_test's business), against eq. 4 written out
 // here from the sensed gradients and the support geometry of the COM, with the clearance objective
 // taking its part lambda of the target's share where HRP-2's bodies come near each other
-// (clearance.hpp).
+// (clearance.hpp), and within every joint's speed limit times the cycle's speed share.
 #include "support/random_posture.hpp"
 
 #include <jointly/core/controller.hpp>
@@ -39,6 +39,11 @@ TEST(TargetShare, StepsBlendTheObjectivesByMinOfOneAndD1OverZoneTimesD2) {
     const SupportGeometry g = support_geometry(controller.support, state.agents.shared.com.head<2>());
     const double share = g.edge_distance <= 0 ? 0.0 : std::min(1.0, g.edge_distance / (zone * g.centre_distance));
     const AgentData before = state.agents;
+    // The cycle's speed share (controller.hpp), from every free agent's reach of the COM.
+    double com_reach = 0;
+    for (int i = 0; i < model.size(); ++i)
+      com_reach += before.moment_derivatives[i].head<2>().lpNorm<1>() / before.shared.total_mass * model.joints[i].max_speed * controller.period;
+    const double speed_share = std::min(1.0, std::max(0.0, g.edge_distance) / com_reach);
     const ClearanceData clearance = state.clearance;
     const double lambda = clearance.priority;
     step(model, controller, state);
@@ -47,7 +52,7 @@ TEST(TargetShare, StepsBlendTheObjectivesByMinOfOneAndD1OverZoneTimesD2) {
       const double wanted = -share * (1 - lambda) * controller.gains.alpha_target[i] * before.grad_target[i] -
                             (1 - share) * controller.gains.alpha_com[i] * before.grad_com[i] -
                             share * lambda * controller.clearance.gain * clearance.gradient[i];
-      const double reach = joint.max_speed * controller.period;
+      const double reach = speed_share * joint.max_speed * controller.period;
       const double expected = std::clamp(q[i] + std::clamp(wanted, -reach, reach), joint.lower, joint.upper) - q[i];
       EXPECT_NEAR(state.agents.step[i], expected, 1e-12) << model.joints[i].name << " at trial " << trial;
     }

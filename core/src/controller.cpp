@@ -38,9 +38,8 @@ void sense(const Model& model, const Controller& controller, const Vec3& target,
 
 namespace {
 
-// Eq. 4 for one agent, within its speed and position limits.
-double agent_step(const JointModel& joint, double q, double asked, double period) {
-  const double reach = joint.max_speed * period;
+// Eq. 4 for one agent, within its position limits and `reach` (its speed limit's share this cycle).
+double agent_step(const JointModel& joint, double q, double asked, double reach) {
   return std::clamp(q + std::clamp(asked, -reach, reach), joint.lower, joint.upper) - q;
 }
 
@@ -74,6 +73,24 @@ void narrow_balance_zone(const CycleState& state, SharedState& shared) {
     shared.balance_zone = std::max(kNarrowestBalanceZone, shared.balance_zone * kZoneNarrowing);
 }
 
+// The share of its speed limit every agent may use in this cycle's step (controller.hpp): D1 over
+// how far all the free agents at their speed limits together could carry the COM's floor
+// projection in one cycle, at most 1. Agent i's part of that reach is its own
+// |dc/dq_i| qdot_max,i T (|x| + |y|, no smaller than the length: a safe bound without a root);
+// the sum over the agents is gathered as the subtree masses are, one number for all.
+double com_speed_share(const Model& model, const Controller& controller, const AgentData& a) {
+  if (!a.shared.balance) return 1.0;
+  double reach = 0;
+  for (int i = 0; i < model.size(); ++i) {
+    if (controller.locked[i] || controller.holds.held[i]) continue;
+    const Vec3& d = a.moment_derivatives[i];
+    reach += (std::abs(d.x()) + std::abs(d.y())) * model.joints[i].max_speed;
+  }
+  reach *= controller.period / a.shared.total_mass;
+  const double room = std::max(0.0, a.shared.support.edge_distance);
+  return reach > room ? room / reach : 1.0;
+}
+
 // Below this target share (the COM within a fifth of its distance to the centre from the edge)
 // the balance part of a step is never damped: there it must answer at once.
 constexpr double kBalanceFirstShare = 0.2;
@@ -102,13 +119,13 @@ double damped_step(double pull, double balance, bool balance_first, double& last
 // How many times larger agent i's step dq, now taken (q is where it ended), could have been
 // within the joint's speed and position limits, and 1 if a held leg's veto cut it from `asked`:
 // then a larger coefficient would not move the joint further.
-double step_headroom(const JointModel& joint, double q, double dq, double asked, double period) {
+double step_headroom(const JointModel& joint, double q, double dq, double asked, double reach) {
   constexpr double kRoundOff = 1e-9;
   const double size = std::abs(dq);
   if (size < std::abs(asked) * (1 - kRoundOff)) return 1;
   if (size == 0) return std::numeric_limits<double>::infinity();
   const double to_limit = dq > 0 ? joint.upper - (q - dq) : (q - dq) - joint.lower;
-  return std::min(joint.max_speed * period, to_limit) / size;
+  return std::min(reach, to_limit) / size;
 }
 
 // Each agent's part of the hand's motion in the step just taken: dP/dq_i (sensed before the step)
@@ -121,7 +138,8 @@ void record_contributions(const Model& model, const Controller& controller, Cycl
     // An agent damping its own turn (step_scale < 1) counts as limited too: raising its K_s,i
     // would only undo the damping.
     speed.headroom[i] = a.step_scale[i] < 1 ? 1.0
-                        : step_headroom(model.joints[i], state.kinematics.q[i], a.step[i], speed.asked[i], controller.period);
+                        : step_headroom(model.joints[i], state.kinematics.q[i], a.step[i], speed.asked[i],
+                                        a.speed_share * model.joints[i].max_speed * controller.period);
   }
 }
 
@@ -152,6 +170,7 @@ void step(const Model& model, const Controller& controller, CycleState& state) {
   const double clear = state.clearance.priority;
   const double clearance_weight = gamma * clear * controller.clearance.gain;
   const bool balance_first = gamma < kBalanceFirstShare;
+  a.speed_share = com_speed_share(model, controller, a);
   for (int i = 0; i < model.size(); ++i) {
     const bool free = !controller.locked[i] && !controller.holds.held[i];
     if (!free) {
@@ -168,7 +187,7 @@ void step(const Model& model, const Controller& controller, CycleState& state) {
     // K_s,i multiplying the request or not), and every motion is the speed law's to pace.
     const double legs_request = state.speed.active ? 0.0 : state.holds.carrier_request[i];
     const double asked = damped_step(target_part + clearance_part + legs_request, com_part, balance_first, a.last_asked_step[i], a.step_scale[i]);
-    a.step[i] = agent_step(model.joints[i], state.kinematics.q[i], asked, controller.period);
+    a.step[i] = agent_step(model.joints[i], state.kinematics.q[i], asked, a.speed_share * model.joints[i].max_speed * controller.period);
   }
   if (state.speed.active) state.speed.asked = a.step;
   step_holding_feet(model, controller.holds, controller.locked, controller.period, state.kinematics, state.holds, a.step);

@@ -71,6 +71,7 @@ struct AgentData {
   Eigen::VectorXd grad_target;   // d eps_target / d q_i
   Eigen::VectorXd grad_com;      // d eps_COM / d q_i
   Eigen::VectorXd step;          // Delta q_i of this cycle
+  double speed_share = 1;        // the share of its speed limit every agent could use in it (controller.hpp)
   Eigen::VectorXd step_scale;       // each agent's own damping of its step, in (0, 1]
   Eigen::VectorXd last_asked_step;  // and the step eq. 4 asked of it last cycle, undamped (controller.hpp)
 };

@@ -70,28 +70,33 @@ void adapt_speed(const Controller& controller, CycleState& state);
 inline constexpr double kStallSpeed = 0.002;  // m/s; an episode stalls below 1 mm in 200 cycles (1 s)
 inline constexpr double kArrivalHorizon = 5;  // s; a quarter of the 20 s cycle limit
 inline constexpr double kZoneNarrowing = 0.95;
-// At 0.1 the COM objective waits until about 1 cm from the edge, and one full-speed step of every
-// agent (as when a detour turns back) crossed it: a tolerance trial fell.
-inline constexpr double kNarrowestBalanceZone = 0.15;
+// At 0.1 the COM objective waits until about 1 cm from the edge. One full-speed step of every
+// agent (as when a detour turns back) crossed it, and a tolerance trial fell, until the agents'
+// speed limits came to shrink near the edge (step() below). At 0.05 a trial still fell.
+inline constexpr double kNarrowestBalanceZone = 0.1;
 
 // Eq. 4 for every agent that is neither locked nor in a held leg, multiplied by the agent's speed
 // coefficient K_s,i (1 without speed control), with the clearance objective taking the part lambda
 // of the target's share (clearance.hpp; not multiplied by K_s,i: keeping clear is not slowed down),
-// bounded by its speed and position limits, with one difference: the target's share is
-// min(1, D1 / (z D2)) instead of gamma = D1 / (D1 + D2) (from the shared D1, D2 and balance zone
-// z), so that the COM objective acts only where the COM is nearer the support edge than z times
-// its centre; gamma's pull to the centre stalled low targets that need the COM forward
-// (tests/target_share_test.cpp), and z < 1 lets a stalled hand use more of the COM's room. Each
-// agent scales its step by its own step_scale: halved whenever the step eq. 4 asks of it turns
-// against the one it asked last cycle, grown back by 1.2 per cycle up to 1 otherwise (a gradient
-// descent that overshoots its minimum, or three objectives that balance each other with a step
-// that flips every cycle, damp themselves out, from what the agent knows of itself); the balance
-// part is left whole where the target's share is below 0.2. A hip carrier adds to its step what
-// the held legs ask of it to keep off their limits (ask_carriers in hold.hpp; not under hand
-// speed control). Then the legs follow (step_holding_feet in hold.hpp: a leg vetoes what it
-// cannot follow). Leaves the frames current,
-// and agents.step as what every joint did; under speed control every agent's contribution
-// dP/dq_i dq_i to the hand's motion and whether a limit clamped its step.
+// bounded by its position limits and by its speed limit times the cycle's speed share
+// (AgentData::speed_share): D1 over how far all the free agents at their speed limits together
+// could carry the COM's floor projection in a cycle, at most 1. So near the support edge no step
+// of all the agents together can carry the COM over it, to first order; each agent reads the
+// shared D1 and the shared sum of the agents' own reaches, and nothing else of the others.
+// The target's share is min(1, D1 / (z D2)) instead of gamma = D1 / (D1 + D2) (from the shared D1,
+// D2 and balance zone z), so that the COM objective acts only where the COM is nearer the support
+// edge than z times its centre; gamma's pull to the centre stalled low targets that need the COM
+// forward (tests/target_share_test.cpp), and z < 1 lets a stalled hand use more of the COM's room.
+// Each agent scales its step by its own step_scale: halved whenever the step eq. 4 asks of it
+// turns against the one it asked last cycle, grown back by 1.2 per cycle up to 1 otherwise (a
+// gradient descent that overshoots its minimum, or three objectives that balance each other with
+// a step that flips every cycle, damp themselves out, from what the agent knows of itself); the
+// balance part is left whole where the target's share is below 0.2. A hip carrier adds to its
+// step what the held legs ask of it to keep off their limits (ask_carriers in hold.hpp; not under
+// hand speed control). Then the legs follow (step_holding_feet in hold.hpp: a leg vetoes what it
+// cannot follow). Leaves the frames current, and agents.step as what every joint did; under speed
+// control every agent's contribution dP/dq_i dq_i to the hand's motion and whether a limit
+// clamped its step.
 void step(const Model& model, const Controller& controller, CycleState& state);
 
 // sense() then step().
