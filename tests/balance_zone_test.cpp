@@ -99,8 +99,8 @@ TEST(BalanceZone, NarrowsOnlyInAStallAndThenTheTargetIsReached) {
 }
 
 // A seed 1, k = 1 trial of `jointly tolerance` (oracle-certified from the start posture) whose hand
-// crawled at 3-5 mm/s, never below kStallSpeed in its last 5 s, and ran to the cycle limit 1.45 cm
-// short while the zone narrowed on stalls alone. The zone must narrow in a cycle whose approach
+// crawled at 3-5 mm/s over its last 6 s and ran to the cycle limit 1.45 cm short while the zone
+// narrowed on stalls alone. The zone must narrow in a cycle whose approach
 // speed is above kStallSpeed (the crawl rule itself), and the target is then reached.
 TEST(BalanceZone, NarrowsWhileTheHandCrawlsAndThenTheTargetIsReached) {
   Episode e;

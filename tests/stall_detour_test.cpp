@@ -83,7 +83,9 @@ int expect_detours_end_where_the_rule_says(const Episode& e, const Vec3& target,
       ended_by_window = slow;
       crawls_ended += slow && progress >= options.stall_progress;
     }
-    if (last + 1 < size) EXPECT_TRUE(ended_by_window || distance(last + 1) < switch_radius) << what;
+    if (last + 1 < size) {
+      EXPECT_TRUE(ended_by_window || distance(last + 1) < switch_radius) << what;
+    }
     first = last;
   }
   return crawls_ended;

@@ -91,6 +91,11 @@ double com_speed_share(const Model& model, const Controller& controller, const A
   return reach > room ? room / reach : 1.0;
 }
 
+// How far agent i may move in this cycle's step: its speed limit's share over one period.
+double reach_this_cycle(const JointModel& joint, const AgentData& a, double period) {
+  return a.speed_share * joint.max_speed * period;
+}
+
 // Below this target share (the COM within a fifth of its distance to the centre from the edge)
 // the balance part of a step is never damped: there it must answer at once.
 constexpr double kBalanceFirstShare = 0.2;
@@ -139,7 +144,7 @@ void record_contributions(const Model& model, const Controller& controller, Cycl
     // would only undo the damping.
     speed.headroom[i] = a.step_scale[i] < 1 ? 1.0
                         : step_headroom(model.joints[i], state.kinematics.q[i], a.step[i], speed.asked[i],
-                                        a.speed_share * model.joints[i].max_speed * controller.period);
+                                        reach_this_cycle(model.joints[i], a, controller.period));
   }
 }
 
@@ -187,7 +192,7 @@ void step(const Model& model, const Controller& controller, CycleState& state) {
     // K_s,i multiplying the request or not), and every motion is the speed law's to pace.
     const double legs_request = state.speed.active ? 0.0 : state.holds.carrier_request[i];
     const double asked = damped_step(target_part + clearance_part + legs_request, com_part, balance_first, a.last_asked_step[i], a.step_scale[i]);
-    a.step[i] = agent_step(model.joints[i], state.kinematics.q[i], asked, a.speed_share * model.joints[i].max_speed * controller.period);
+    a.step[i] = agent_step(model.joints[i], state.kinematics.q[i], asked, reach_this_cycle(model.joints[i], a, controller.period));
   }
   if (state.speed.active) state.speed.asked = a.step;
   step_holding_feet(model, controller.holds, controller.locked, controller.period, state.kinematics, state.holds, a.step);
