@@ -23,13 +23,14 @@ TEST(ComSpeedShare, NoStepOfAllTheAgentsCarriesTheComOverTheEdge) {
   eager.alpha_com *= 1e4;
   Controller controller = stance_controller(robot, posture(robot, "half-sitting"), eager);
   controller.holds = make_holds(model, {});
+  const Vec3 target(0.4, -0.3, 0.3);
   std::mt19937 rng{20261219};
   int near_edge = 0, would_have_crossed = 0;
   for (int trial = 0; trial < 400; ++trial) {
     const double w = std::uniform_real_distribution<double>(0.0, 0.5)(rng);
     const Eigen::VectorXd q = (1 - w) * posture(robot, "half-sitting") + w * testing::random_posture(model, rng);
     CycleState state = make_cycle_state(model, q);
-    sense(model, controller, Vec3(0.4, -0.3, 0.3), state);
+    sense(model, controller, target, state);
     const double room = state.agents.shared.support.edge_distance;
     if (room <= 0) continue;  // already outside: nothing to keep
     const Vec2 com_before = center_of_mass(model, state.kinematics).head<2>();
@@ -46,11 +47,10 @@ TEST(ComSpeedShare, NoStepOfAllTheAgentsCarriesTheComOverTheEdge) {
     // The share bounds the first order; the rest is of the order of the steps (under 0.02 rad)
     // times the first.
     EXPECT_LE(moved.norm(), 1.02 * room) << "trial " << trial << ", D1 " << room;
-    CycleState after = state;
-    sense(model, controller, Vec3(0.4, -0.3, 0.3), after);
-    EXPECT_GT(after.agents.shared.support.edge_distance, 0.0) << "trial " << trial << ", D1 before " << room;
     near_edge += share < 1;
     would_have_crossed += full_speed_motion > room;
+    sense(model, controller, target, state);  // D1 after the step
+    EXPECT_GT(state.agents.shared.support.edge_distance, 0.0) << "trial " << trial << ", D1 before " << room;
   }
   // Not vacuous: the share acted (67 of 246 trials inside), and mostly where the agents' full
   // steps would have carried the COM further than the edge (64).

@@ -73,6 +73,9 @@ void narrow_balance_zone(const CycleState& state, SharedState& shared) {
     shared.balance_zone = std::max(kNarrowestBalanceZone, shared.balance_zone * kZoneNarrowing);
 }
 
+// Whether agent i follows the objectives: neither locked nor in a held leg.
+bool agent_is_free(const Controller& controller, int i) { return !controller.locked[i] && !controller.holds.held[i]; }
+
 // The share of its speed limit every agent may use in this cycle's step (controller.hpp): D1 over
 // how far all the free agents at their speed limits together could carry the COM's floor
 // projection in one cycle, at most 1. Agent i's part of that reach is its own
@@ -82,7 +85,7 @@ double com_speed_share(const Model& model, const Controller& controller, const A
   if (!a.shared.balance) return 1.0;
   double reach = 0;
   for (int i = 0; i < model.size(); ++i) {
-    if (controller.locked[i] || controller.holds.held[i]) continue;
+    if (!agent_is_free(controller, i)) continue;
     const Vec3& d = a.moment_derivatives[i];
     reach += (std::abs(d.x()) + std::abs(d.y())) * model.joints[i].max_speed;
   }
@@ -177,8 +180,7 @@ void step(const Model& model, const Controller& controller, CycleState& state) {
   const bool balance_first = gamma < kBalanceFirstShare;
   a.speed_share = com_speed_share(model, controller, a);
   for (int i = 0; i < model.size(); ++i) {
-    const bool free = !controller.locked[i] && !controller.holds.held[i];
-    if (!free) {
+    if (!agent_is_free(controller, i)) {
       a.step[i] = 0;
       continue;
     }
