@@ -1,7 +1,8 @@
 // The balance zone (controller.hpp, SharedState::balance_zone): the approach speed every agent
 // reads is the moving average of the shared target distance's decrease, recomputed here from the
 // distances an episode hands its observer (not across a stall detour's change of target); the
-// zone narrows in exactly the cycles after one whose approach speed was below kStallSpeed, or
+// zone narrows in exactly the cycles after one whose approach speed, averaged over a full window
+// of kApproachCycles cycles or more, was below kStallSpeed, or
 // below its target distance over kArrivalHorizon, with no body within the clearance zone (no
 // speed control here), by kZoneNarrowing down to kNarrowestBalanceZone; a hand that never slows
 // keeps the zone at 1 (so eq. 4 blends as before); and where it narrows, the targets that stalled
@@ -26,6 +27,7 @@ struct ZoneSample {
   double target_distance = 0;
   double approach_speed = 0;
   double balance_zone = 0;
+  int approach_samples = 0;
   bool slowed_by_clearance = false;
 };
 
@@ -33,7 +35,8 @@ std::vector<ZoneSample> watch(const Vec3& target, const std::vector<std::string>
   std::vector<ZoneSample> samples;
   const auto observe = [&samples](const CycleState& s) {
     const SharedState& shared = s.agents.shared;
-    samples.push_back({shared.target, shared.target_distance, shared.approach_speed, shared.balance_zone, s.clearance.priority > 0});
+    samples.push_back({shared.target, shared.target_distance, shared.approach_speed, shared.balance_zone,
+                       shared.approach_samples, s.clearance.priority > 0});
   };
   episode = testing::hrp2().reach(point_task(target), joint_indices(testing::hrp2().robot, failed, "test"), observe);
   return samples;
@@ -58,7 +61,10 @@ void expect_rule_followed(const std::vector<ZoneSample>& samples, double period)
     if (k > 1) approach += ((samples[k - 1].target_distance - samples[k].target_distance) / period - approach) / kApproachCycles;
     ASSERT_NEAR(samples[k].approach_speed, approach, 1e-9 * std::max(1.0, std::abs(approach))) << "cycle " << k;
     const double slow = std::max(kStallSpeed, samples[k - 1].target_distance / kArrivalHorizon);
-    const bool stalled = samples[k - 1].approach_speed < slow && !samples[k - 1].slowed_by_clearance;
+    // The average is judged once it holds a full window (the hand starts from rest).
+    ASSERT_EQ(samples[k].approach_samples, samples[k - 1].approach_samples + 1) << "cycle " << k;
+    const bool full_window = samples[k - 1].approach_samples >= kApproachCycles;
+    const bool stalled = samples[k - 1].approach_speed < slow && full_window && !samples[k - 1].slowed_by_clearance;
     const double expected = stalled ? narrowed : before;
     ASSERT_EQ(samples[k].balance_zone, expected) << "cycle " << k;
   }

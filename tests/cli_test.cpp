@@ -151,6 +151,8 @@ TEST_F(Cli, BadProfilesAreRejected) {
   std::string seventeen_detours = R"({"stall_detours": [[0, 0, 1])";
   for (int k = 1; k < 17; ++k) seventeen_detours += ", [0, 0, 1]";
   expect_rejected("robot --profile " + file("p.json", seventeen_detours + "]}"), {"p.json", "stall_detours", "at most 16"});
+  expect_rejected("robot --profile " + file("p.json", R"({"max_acceleration": 0})"), {"p.json", "max_acceleration"});
+  expect_rejected("robot --profile " + file("p.json", R"({"max_acceleration": "fast"})"), {"p.json", "max_acceleration"});
   // Collision shapes: a mesh (what a URDF's mesh-only link has), an unknown kind, a negative radius.
   const std::string hand = R"({"hand": {"link": "RARM_LINK6"}, "collision": {"shapes": [{"link": "RARM_LINK6", )";
   expect_rejected("robot --profile " + file("p.json", hand + R"("kind": "mesh", "filename": "hand.stl"}]}})"),

@@ -2,9 +2,11 @@
 // agent's speed limit shrinks to D1 over what all the free agents at their limits could carry the
 // COM's floor projection in one cycle. Checked with every agent asking far more than its limit (the
 // gains multiplied by 1e4), from postures between half-sitting and random ones, with no held foot
-// (so that the step is the agents' alone): the COM that forward kinematics gives after the step
+// (so that the step is the agents' alone) and no acceleration limit (every trial is a first step
+// from rest, which it would hold to a_max T^2): the COM that forward kinematics gives after the step
 // (center_of_mass, not the agents' messages) has moved by no more than D1 plus a second-order
 // rest, and stays inside the support polygon; every agent's step stays within its shrunk limit.
+#include "support/no_acceleration_limit.hpp"
 #include "support/random_posture.hpp"
 
 #include <jointly/core/controller.hpp>
@@ -16,7 +18,7 @@ namespace jointly {
 namespace {
 
 TEST(ComSpeedShare, NoStepOfAllTheAgentsCarriesTheComOverTheEdge) {
-  const Robot robot = load_robot("hrp2");
+  const Robot robot = testing::hrp2_without_acceleration_limit();
   const Model& model = robot.model;
   Gains eager = robot.default_gains;
   eager.alpha_target *= 1e4;

@@ -54,11 +54,10 @@ TEST(Ga, ChampionNeverGetsWorseAndBeatsTheDefaultGains) {
   const double defaults = p.problem.evaluate(p.problem.genes(p.robot.default_gains)).fitness;
   EXPECT_LE(s.history.front().best, defaults);
   EXPECT_EQ(s.population.front().evaluation.reached, 2);
-  // Measured (since the held leg asks its carriers to keep off its limits): the default gains cost
-  // 231 J per episode, this run's champion 116 J after five generations. The thresholds leave room
-  // for another libm, not for a broken GA.
-  EXPECT_GT(defaults, 220.0);
-  EXPECT_LT(ga.champion().evaluation.fitness, 200.0);
+  // Measured (since the agents' acceleration limit): the default gains cost 129.9 J per episode.
+  // The thresholds leave room for another libm, not for a broken GA.
+  EXPECT_GT(defaults, 120.0);
+  EXPECT_LT(ga.champion().evaluation.fitness, 0.9 * defaults) << "champion " << ga.champion().evaluation.fitness;
   // The champion's recorded fitness is what its genes give.
   EXPECT_EQ(p.problem.evaluate(ga.champion().genes).fitness, ga.champion().evaluation.fitness);
 }

@@ -94,8 +94,8 @@ TEST_F(Hrp2Obstacles, StraightReachCollidesAndTheAgentsGoRoundWithoutTouching) {
 }
 
 // Targets near the robot's own body. With the clearances measured but not acted on, the arm goes
-// into the body on most of them (the belly and hip targets, one behind the back); with
-// self-collision avoidance no cycle penetrates, and every target is reached.
+// into the body on three of them (on five before the agents' acceleration limit, which slows the
+// first cycles); with self-collision avoidance no cycle penetrates, and every target is reached.
 TEST_F(Hrp2Obstacles, SelfCollisionTargetsAcrossTheBodyToTheLeftHipAndBehindTheBack) {
   const std::vector<Vec3> targets = {{0.13, 0.1, 0.9},  {0.16, 0.2, 0.9},  {0.12, 0.0, 0.75}, {0.05, 0.2, 0.7},
                                      {0.12, 0.15, 0.62}, {0.0, 0.22, 0.62}, {-0.15, 0.1, 0.75}};
@@ -110,7 +110,7 @@ TEST_F(Hrp2Obstacles, SelfCollisionTargetsAcrossTheBodyToTheLeftHipAndBehindTheB
     EXPECT_EQ(avoiding.episode.outcome, Outcome::reached) << what << ": " << outcome_name(avoiding.episode.outcome);
     EXPECT_GT(avoiding.min_margin, 0) << what;
   }
-  EXPECT_GE(penetrated, 5);
+  EXPECT_GE(penetrated, 3);
 }
 
 TEST_F(Hrp2Obstacles, FarObstaclesChangeNothingBitForBit) {

@@ -3,7 +3,10 @@
 // held foot (the hold reshapes the hips' step: hold_test's business), against eq. 4 written out
 // here from the sensed gradients and the support geometry of the COM, with the clearance objective
 // taking its part lambda of the target's share where HRP-2's bodies come near each other
-// (clearance.hpp), and within every joint's speed limit times the cycle's speed share.
+// (clearance.hpp), and within every joint's speed limit times the cycle's speed share. The
+// joints may speed up at once here: every trial is a first step from rest, which the acceleration
+// limit (acceleration_test.cpp) would hold to a_max T^2.
+#include "support/no_acceleration_limit.hpp"
 #include "support/random_posture.hpp"
 
 #include <jointly/core/controller.hpp>
@@ -17,7 +20,7 @@ namespace jointly {
 namespace {
 
 TEST(TargetShare, StepsBlendTheObjectivesByMinOfOneAndD1OverZoneTimesD2) {
-  const Robot robot = load_robot("hrp2");
+  const Robot robot = testing::hrp2_without_acceleration_limit();
   const Model& model = robot.model;
   Controller controller = stance_controller(robot, posture(robot, "half-sitting"), robot.default_gains);
   controller.holds = make_holds(model, {});

@@ -16,10 +16,12 @@ void track_approach(const Vec3& target, double target_distance, double period, A
   SharedState& s = agents.shared;
   if (!agents.shared_before) {
     s.approach_speed = std::numeric_limits<double>::infinity();
+    s.approach_samples = 0;
     s.balance_zone = 1;
     return;
   }
   if (target != s.target) return;  // a waypoint passed: its distance says nothing of progress
+  ++s.approach_samples;
   const double speed = (s.target_distance - target_distance) / period;
   s.approach_speed = std::isinf(s.approach_speed) ? speed : s.approach_speed + (speed - s.approach_speed) / kApproachCycles;
 }
@@ -54,6 +56,8 @@ AgentData make_agent_data(const Model& model) {
   a.grad_target = Eigen::VectorXd::Zero(n);
   a.grad_com = Eigen::VectorXd::Zero(n);
   a.step = Eigen::VectorXd::Zero(n);
+  a.step_low = Eigen::VectorXd::Zero(n);
+  a.step_high = Eigen::VectorXd::Zero(n);
   a.step_scale = Eigen::VectorXd::Ones(n);
   a.last_asked_step = Eigen::VectorXd::Zero(n);
   return a;

@@ -38,9 +38,10 @@ void sense(const Model& model, const Controller& controller, const Vec3& target,
 
 namespace {
 
-// Eq. 4 for one agent, within its position limits and `reach` (its speed limit's share this cycle).
-double agent_step(const JointModel& joint, double q, double asked, double reach) {
-  return std::clamp(q + std::clamp(asked, -reach, reach), joint.lower, joint.upper) - q;
+// Eq. 4 for one agent, within its position limits and [low, high] (its speed and acceleration
+// limits this cycle).
+double agent_step(const JointModel& joint, double q, double asked, double low, double high) {
+  return std::clamp(q + std::clamp(asked, low, high), joint.lower, joint.upper) - q;
 }
 
 // The target's share of the step. Eq. 4's gamma = D1 / (D1 + D2) gives the COM objective half
@@ -65,11 +66,12 @@ double target_share(const SupportGeometry& g, double zone) {
 // training 197 -> 237 J). The zone never widens back within an episode, so that it cannot cycle
 // with the stall it answers. A hand that crawls (it would need more than kArrivalHorizon at its
 // approach speed) is stalled too: such hands ran to the cycle limit 1.5-2 cm short, with the COM
-// still centimetres inside the edge.
+// still centimetres inside the edge. The average is judged once it holds a full window: a hand
+// starting from rest is no crawl.
 void narrow_balance_zone(const CycleState& state, SharedState& shared) {
   const bool paced = state.speed.active || state.clearance.priority > 0;
   const double slow = std::max(kStallSpeed, shared.target_distance / kArrivalHorizon);
-  if (shared.approach_speed < slow && !paced)
+  if (shared.approach_speed < slow && shared.approach_samples >= kApproachCycles && !paced)
     shared.balance_zone = std::max(kNarrowestBalanceZone, shared.balance_zone * kZoneNarrowing);
 }
 
@@ -94,9 +96,27 @@ double com_speed_share(const Model& model, const Controller& controller, const A
   return reach > room ? room / reach : 1.0;
 }
 
-// How far agent i may move in this cycle's step: its speed limit's share over one period.
-double reach_this_cycle(const JointModel& joint, const AgentData& a, double period) {
+// How far agent i may move in one cycle: its speed limit's share over one period.
+double speed_reach(const JointModel& joint, const AgentData& a, double period) {
   return a.speed_share * joint.max_speed * period;
+}
+
+// The steps agent i may take in this cycle: within its speed reach and, unless the hand's speed law
+// paces it, no faster than its acceleration limit lets it speed up from its own last step `last`
+// (a step against the last one starts from rest). Slowing down, and stopping, are never limited:
+// the speed share and the veto must be able to hold a joint at once. Under the speed law the
+// limit fought the law's own loop: K_s grew while the joints caught up, then overshot (the hand's
+// speed left the 10 % band for a tenth of a second).
+void step_interval(const JointModel& joint, double reach, double period, bool paced, double last, double& low, double& high) {
+  if (paced) {
+    low = -reach;
+    high = reach;
+    return;
+  }
+  const double speed_up = joint.max_acceleration * period * period;
+  const double onwards = std::min(reach, std::abs(last) + speed_up), back = std::min(reach, speed_up);
+  low = last < 0 ? -onwards : -back;
+  high = last > 0 ? onwards : back;
 }
 
 // Below this target share (the COM within a fifth of its distance to the centre from the edge)
@@ -138,16 +158,16 @@ double step_headroom(const JointModel& joint, double q, double dq, double asked,
 
 // Each agent's part of the hand's motion in the step just taken: dP/dq_i (sensed before the step)
 // times its own step, and how much further its step could have gone.
-void record_contributions(const Model& model, const Controller& controller, CycleState& state) {
+void record_contributions(const Model& model, CycleState& state) {
   SpeedData& speed = state.speed;
   const AgentData& a = state.agents;
   for (int i = 0; i < model.size(); ++i) {
     speed.contribution[i] = a.hand_derivative[i] * a.step[i];
     // An agent damping its own turn (step_scale < 1) counts as limited too: raising its K_s,i
     // would only undo the damping.
+    const double reach = a.step[i] > 0 ? a.step_high[i] : -a.step_low[i];
     speed.headroom[i] = a.step_scale[i] < 1 ? 1.0
-                        : step_headroom(model.joints[i], state.kinematics.q[i], a.step[i], speed.asked[i],
-                                        reach_this_cycle(model.joints[i], a, controller.period));
+                        : step_headroom(model.joints[i], state.kinematics.q[i], a.step[i], speed.asked[i], reach);
   }
 }
 
@@ -180,7 +200,11 @@ void step(const Model& model, const Controller& controller, CycleState& state) {
   const bool balance_first = gamma < kBalanceFirstShare;
   a.speed_share = com_speed_share(model, controller, a);
   for (int i = 0; i < model.size(); ++i) {
+    const JointModel& joint = model.joints[i];
+    const double reach = speed_reach(joint, a, controller.period);
     if (!agent_is_free(controller, i)) {
+      a.step_low[i] = -reach;
+      a.step_high[i] = reach;
       a.step[i] = 0;
       continue;
     }
@@ -194,11 +218,13 @@ void step(const Model& model, const Controller& controller, CycleState& state) {
     // K_s,i multiplying the request or not), and every motion is the speed law's to pace.
     const double legs_request = state.speed.active ? 0.0 : state.holds.carrier_request[i];
     const double asked = damped_step(target_part + clearance_part + legs_request, com_part, balance_first, a.last_asked_step[i], a.step_scale[i]);
-    a.step[i] = agent_step(model.joints[i], state.kinematics.q[i], asked, reach_this_cycle(model.joints[i], a, controller.period));
+    step_interval(joint, reach, controller.period, state.speed.active, a.step[i], a.step_low[i], a.step_high[i]);
+    a.step[i] = agent_step(joint, state.kinematics.q[i], asked, a.step_low[i], a.step_high[i]);
   }
   if (state.speed.active) state.speed.asked = a.step;
-  step_holding_feet(model, controller.holds, controller.locked, controller.period, state.kinematics, state.holds, a.step);
-  if (state.speed.active) record_contributions(model, controller, state);
+  step_holding_feet(model, controller.holds, controller.locked, controller.period, {a.step_low, a.step_high},
+                    state.kinematics, state.holds, a.step);
+  if (state.speed.active) record_contributions(model, state);
 }
 
 void control_cycle(const Model& model, const Controller& controller, const Vec3& target, CycleState& state) {

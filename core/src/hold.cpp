@@ -417,21 +417,32 @@ namespace {
 template <int LegCols, int HipCols>
 bool fit_free_hip_step(const Model& model, const Data& data, const HoldModel& hold, const FreeJoints& legs,
                        const FreeJoints& hips, const FootJacobian<LegCols>& leg_jac, const FootJacobian<HipCols>& hip_jac,
-                       const LegResponse<LegCols, HipCols>& response, double period, Eigen::VectorXd& step) {
+                       const LegResponse<LegCols, HipCols>& response, double period, const CarrierBounds& carriers,
+                       Eigen::VectorXd& step) {
   // The foot's error matters only in the directions the leg cannot reach: none with six free joints.
   const Twist error = legs.size < 6 ? foot_twist(model, data, hold) : Twist::Zero();
   const FollowableSteps<HipCols> followable = followable_steps(leg_jac, hip_jac, error);
   JointStep<HipCols> d = JointStep<HipCols>::Zero(hip_jac.cols());
   for (int c = 0; c < hips.size; ++c) d[c] = step[hips.index[c]];
-  // Every free joint, in the leg and among the hip carriers, may move within its limits and its
-  // speed; zero motion is always allowed. Alternating projections onto these sets (the leg's
-  // through R, the carriers' directly) and onto the followable steps until the step fits them all.
+  // Every free joint may move within its position limits, a leg joint within its speed, a hip
+  // carrier within what its agent allows itself this cycle (its speed and acceleration limits);
+  // zero motion is always allowed. Alternating projections onto these sets (the leg's through R,
+  // the carriers' directly) and onto the followable steps until the step fits them all.
   constexpr double kSpeedShare = 0.98, kLimitMargin = 1e-9;  // room for what the first order misses
-  auto allowed = [&](int joint_index, double share, double& low, double& high) {
+  auto allowed = [&](int joint_index, double step_low, double step_high, double& low, double& high) {
     const JointModel& joint = model.joints[joint_index];
-    const double q = data.q[joint_index], reach = share * joint.max_speed * period;
-    low = std::min(0.0, std::max(joint.lower + kLimitMargin - q, -reach));
-    high = std::max(0.0, std::min(joint.upper - kLimitMargin - q, reach));
+    const double q = data.q[joint_index];
+    low = std::min(0.0, std::max(joint.lower + kLimitMargin - q, step_low));
+    high = std::max(0.0, std::min(joint.upper - kLimitMargin - q, step_high));
+  };
+  auto carrier_allowed = [&](int c, double& low, double& high) {
+    const int j = hips.index[c];
+    allowed(j, carriers.low[j], carriers.high[j], low, high);
+  };
+  auto leg_allowed = [&](int r, double& low, double& high) {
+    const int j = legs.index[r];
+    const double reach = kSpeedShare * model.joints[j].max_speed * period;
+    allowed(j, -reach, reach, low, high);
   };
   constexpr int kSweeps = 8;
   constexpr double kFollowed = 1e-12;  // a residual of A d = b this small is followed
@@ -441,13 +452,13 @@ bool fit_free_hip_step(const Model& model, const Data& data, const HoldModel& ho
     followable.project(d);
     for (int c = 0; c < hips.size; ++c) {
       double low, high;
-      allowed(hips.index[c], 1.0, low, high);
+      carrier_allowed(c, low, high);
       moved = moved || d[c] < low || d[c] > high;
       d[c] = std::clamp(d[c], low, high);
     }
     for (int r = 0; r < legs.size; ++r) {
       double low, high;
-      allowed(legs.index[r], kSpeedShare, low, high);
+      leg_allowed(r, low, high);
       const auto row = response.row(r);
       const double asked = row.dot(d), norm2 = row.squaredNorm();
       if (norm2 == 0 || (asked >= low && asked <= high)) continue;
@@ -469,19 +480,19 @@ bool fit_free_hip_step(const Model& model, const Data& data, const HoldModel& ho
     };
     for (int c = 0; c < hips.size; ++c) {
       double low, high;
-      allowed(hips.index[c], 1.0, low, high);
+      carrier_allowed(c, low, high);
       keep_within(followable.smallest[c], along[c], low, high);
     }
     for (int r = 0; r < legs.size; ++r) {
       double low, high;
-      allowed(legs.index[r], kSpeedShare, low, high);
+      leg_allowed(r, low, high);
       keep_within(response.row(r).dot(followable.smallest), response.row(r).dot(along), low, high);
     }
     d = followable.smallest + t * along;
   }
   for (int c = 0; c < hips.size; ++c) {
     double low, high;
-    allowed(hips.index[c], 1.0, low, high);
+    carrier_allowed(c, low, high);
     step[hips.index[c]] = std::clamp(d[c], low, high);  // the carriers' own limits come last: always kept
     d[c] = step[hips.index[c]];
   }
@@ -494,7 +505,7 @@ bool fit_free_hip_step(const Model& model, const Data& data, const HoldModel& ho
 }  // namespace
 
 bool fit_hip_step(const Model& model, const Data& data, const HoldModel& hold, const std::vector<char>& locked,
-                  double period, LegLinearization& linearization, Eigen::VectorXd& step) {
+                  double period, const CarrierBounds& carriers, LegLinearization& linearization, Eigen::VectorXd& step) {
   if (hold.leg.empty() || hold.hips.empty() || hold.leg.size() > kMaxLegJoints || hold.hips.size() > kMaxLegJoints)
     return false;
   for (int j : hold.leg) step[j] = 0;  // the free leg joints get their predicted answer below
@@ -503,12 +514,12 @@ bool fit_hip_step(const Model& model, const Data& data, const HoldModel& hold, c
   if (fixed_size(legs, hips)) {
     const LegLinearization& linear = linearize(model, data, hold, legs, hips, linearization);
     return fit_free_hip_step<kFixed, kFixed>(model, data, hold, legs, hips, linear.leg_jacobian, linear.hip_jacobian,
-                                             linear.response, period, step);
+                                             linear.response, period, carriers, step);
   }
   const FootJacobian<Eigen::Dynamic> leg_jac = foot_jacobian<Eigen::Dynamic>(model, data, hold, legs);
   const FootJacobian<Eigen::Dynamic> hip_jac = foot_jacobian<Eigen::Dynamic>(model, data, hold, hips);
   return fit_free_hip_step<Eigen::Dynamic, Eigen::Dynamic>(model, data, hold, legs, hips, leg_jac, hip_jac,
-                                                           -pseudo_inverse_times(leg_jac, hip_jac), period, step);
+                                                           -pseudo_inverse_times(leg_jac, hip_jac), period, carriers, step);
 }
 
 HoldResult restore_hold(const Model& model, Data& data, const HoldModel& hold, const HoldError& before,
@@ -650,7 +661,7 @@ bool carriers_one_at_a_time(const Model& model, const Holds& holds, const std::v
 }  // namespace
 
 void step_holding_feet(const Model& model, const Holds& holds, const std::vector<char>& locked, double period,
-                       Data& data, HoldsData& hd, Eigen::VectorXd& step) {
+                       const CarrierBounds& carriers, Data& data, HoldsData& hd, Eigen::VectorXd& step) {
   save(data, hd);
   // Legs in closed form first try the agents' step as it is; the veto runs where they cannot
   // follow it, and at once where they vetoed last cycle (then they most likely must again).
@@ -661,7 +672,7 @@ void step_holding_feet(const Model& model, const Holds& holds, const std::vector
   if (!legs_followed) {
     if (try_first) sweep_back(model, holds, data);  // the veto linearizes where the step starts
     for (std::size_t k = 0; k < holds.feet.size(); ++k)
-      hd.vetoed = fit_hip_step(model, data, holds.feet[k], locked, period, hd.linearizations[k], step) || hd.vetoed;
+      hd.vetoed = fit_hip_step(model, data, holds.feet[k], locked, period, carriers, hd.linearizations[k], step) || hd.vetoed;
     legs_followed = try_leg_steps(model, holds, locked, period, data, hd, step).ok();
   }
   if (!legs_followed) {

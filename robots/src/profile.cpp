@@ -131,6 +131,14 @@ void read_stall_detours(const ProfileSource& p, Robot& robot) {
     robot.stall_detours.push_back(vec3((*it)[k], key_path(where, "[" + std::to_string(k) + "]")));
 }
 
+// One acceleration limit for every joint; without the key, the joints speed up at once.
+void read_max_acceleration(const ProfileSource& p, Robot& robot) {
+  const auto it = p.json.find("max_acceleration");
+  if (it == p.json.end()) return;
+  const double limit = number_within(*it, key_path(p.where, "max_acceleration"), kMinAcceleration, kMaxAcceleration);
+  for (JointModel& joint : robot.model.joints) joint.max_acceleration = limit;
+}
+
 // Floor z = 0 at the root sole, axes of the root sole, origin midway between the sole centres.
 void place_world(const ProfileSource& p, Robot& robot) {
   if (robot.soles.empty()) return;
@@ -228,7 +236,7 @@ ProfileSource profile_source(const std::string& robot, const std::optional<std::
   }
   require_object(p.json, p.where,
                  {"name", "urdf", "hand", "soles", "world_posture", "start_posture", "postures", "default_gains", "collision",
-                  "stall_detours"});
+                  "stall_detours", "max_acceleration"});
   return p;
 }
 
@@ -264,6 +272,7 @@ Robot load_robot(const std::string& robot_name, const std::optional<std::string>
   place_world(p, robot);
   read_collision(p, *urdf, source, robot);
   read_stall_detours(p, robot);
+  read_max_acceleration(p, robot);
   return robot;
 }
 

@@ -52,6 +52,9 @@ struct SharedState {
   // kApproachCycles cycles of the target distance's decrease (a new target does not count);
   // infinite until a second cycle measures it.
   double approach_speed = std::numeric_limits<double>::infinity();
+  // How many cycles' speeds that average holds. A hand that starts from rest, its joints held to
+  // their acceleration limits, is slow at first: the zone waits for a full window (controller.hpp).
+  int approach_samples = 0;
   // The balance zone's width as a share of D2, in (0, 1]: the COM objective acts where
   // D1 < balance_zone D2 (controller.hpp). Starts at 1 and narrows while the hand stalls; a first
   // cycle (shared_before false) puts it back.
@@ -70,7 +73,10 @@ struct AgentData {
   std::vector<Vec3> moment_derivatives;  // moment_derivative(i) of every agent, kept for the gravity torques
   Eigen::VectorXd grad_target;   // d eps_target / d q_i
   Eigen::VectorXd grad_com;      // d eps_COM / d q_i
-  Eigen::VectorXd step;          // Delta q_i of this cycle
+  Eigen::VectorXd step;          // Delta q_i of this cycle (of the last one, until step() takes the next)
+  // The steps each agent may take in this cycle, step_low <= dq_i <= step_high: its speed and
+  // acceleration limits (controller.hpp); the held legs' veto keeps the hip carriers within them.
+  Eigen::VectorXd step_low, step_high;
   double speed_share = 1;        // the share of its speed limit every agent could use in it (controller.hpp)
   Eigen::VectorXd step_scale;       // each agent's own damping of its step, in (0, 1]
   Eigen::VectorXd last_asked_step;  // and the step eq. 4 asked of it last cycle, undamped (controller.hpp)

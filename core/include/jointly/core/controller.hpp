@@ -64,9 +64,10 @@ void sense(const Model& model, const Controller& controller, const Vec3& target,
 void adapt_speed(const Controller& controller, CycleState& state);
 
 // The balance zone (SharedState::balance_zone) narrows by kZoneNarrowing a cycle, down to
-// kNarrowestBalanceZone, in every cycle whose approach speed is below kStallSpeed or below the
-// target distance over kArrivalHorizon, unless something slows the hand on purpose: hand speed
-// control, or a body or obstacle within the clearance objective's zone (lambda > 0).
+// kNarrowestBalanceZone, in every cycle whose approach speed (averaged over at least
+// kApproachCycles cycles) is below kStallSpeed or below the target distance over
+// kArrivalHorizon, unless something slows the hand on purpose: hand speed control, or a body or
+// obstacle within the clearance objective's zone (lambda > 0).
 inline constexpr double kStallSpeed = 0.002;  // m/s; an episode stalls below 1 mm in 200 cycles (1 s)
 inline constexpr double kArrivalHorizon = 5;  // s; a quarter of the 20 s cycle limit
 inline constexpr double kZoneNarrowing = 0.95;

@@ -133,6 +133,14 @@ struct HoldResult {
   bool ok() const { return converged && within_range && speed_ratio <= 1 + 1e-9; }
 };
 
+// The steps the agents allow themselves in this cycle, low[i] <= dq_i <= high[i]
+// (AgentData::step_low and step_high: their speed and acceleration limits). The veto keeps every
+// hip carrier within them, as the agent's own step would be.
+struct CarrierBounds {
+  const Eigen::VectorXd& low;
+  const Eigen::VectorXd& high;
+};
+
 // The leg's answer to the hips' step (the entries of `step` for hold.hips; the leg's entries are
 // overwritten). To first order a step dq_hip of the free hip carriers moves the foot by
 // J_hip dq_hip, which the free leg joints undo with dq_leg = R dq_hip, R = -J_leg^+ J_hip. That is
@@ -140,12 +148,12 @@ struct HoldResult {
 // joints, on a subspace of hip steps with fewer. So the hips' step is projected onto the steps
 // whose foot motion the leg can undo (and which also take back, in the directions the leg cannot
 // reach, the foot error left by the last cycle), then, as little as it takes, onto those whose
-// dq_leg keeps every leg joint inside its limits and its speed limit; what still does not fit is
-// scaled down. Locked joints keep a zero step. The leg's part of `step` is set to its predicted
-// dq_leg, where the closure starts from. True when the veto changed the step. `linearization` is
-// the leg's, worked out here unless it is current.
+// dq_leg keeps every leg joint inside its limits and its speed limit, and every carrier within
+// `carriers`; what still does not fit is scaled down. Locked joints keep a zero step. The leg's
+// part of `step` is set to its predicted dq_leg, where the closure starts from. True when the veto
+// changed the step. `linearization` is the leg's, worked out here unless it is current.
 bool fit_hip_step(const Model& model, const Data& data, const HoldModel& hold, const std::vector<char>& locked,
-                  double period, LegLinearization& linearization, Eigen::VectorXd& step);
+                  double period, const CarrierBounds& carriers, LegLinearization& linearization, Eigen::VectorXd& step);
 
 // Moves the free leg joints so that the foot is back in place, updating the leg's frames, and
 // says whether the leg could do it within its limits from q_before over one `period`: in closed
@@ -169,6 +177,6 @@ HoldResult restore_hold(const Model& model, Data& data, const HoldModel& hold, c
 // the legs; the other joints take their steps once, after the legs' step is settled. `step` ends
 // as what every joint actually did, the legs' closure included; the frames are left current.
 void step_holding_feet(const Model& model, const Holds& holds, const std::vector<char>& locked, double period,
-                       Data& data, HoldsData& hd, Eigen::VectorXd& step);
+                       const CarrierBounds& carriers, Data& data, HoldsData& hd, Eigen::VectorXd& step);
 
 }  // namespace jointly

@@ -5,6 +5,7 @@
 #include <jointly/core/frame.hpp>
 
 #include <Eigen/Core>
+#include <limits>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -21,6 +22,8 @@ struct JointModel {
   Vec3 axis = Vec3::UnitZ();  // unit axis in the joint frame (= the moved body's frame)
   double lower = 0, upper = 0;  // position limits (rad or m); +-inf for a continuous joint
   double max_speed = 3.0;       // rad/s or m/s
+  // rad/s^2 or m/s^2: how fast the agent may speed its joint up (controller.hpp); infinity: at once
+  double max_acceleration = std::numeric_limits<double>::infinity();
   int subtree_end = 0;          // joints [i, subtree_end) are joint i and all it carries
   // Derived by finalize_model(), so that a cycle composes transforms with a few multiplications:
   enum class AxisKind : unsigned char { x, y, z, general };

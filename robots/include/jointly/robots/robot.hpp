@@ -24,13 +24,16 @@
 //   "stall_detours": [[dx, dy, dz], ...] at most 16 offsets (m, world frame) from a target the
 //            hand stalls short of: the episode sends the hand there first, one detour per stall
 //            (Controller::stall_detours, episode.hpp); none by default
+//   "max_acceleration": rad/s^2 (m/s^2 for a prismatic joint), for every joint: how fast an agent
+//            may speed its joint up (JointModel::max_acceleration, controller.hpp); URDF has no
+//            such limit, so without the key the joints speed up at once
 // Without a profile, or without soles, the URDF root link is the world frame, the hand (unless
 // named) is the end of the longest chain, and there is no balance objective: a fixed-base arm.
 //
 // Ranges (beyond them, an InputError naming the file and the key): points, sole origins and
-// rectangles within +-1000 m (kMaxLength); at most 16 soles; posture values within the joint's
-// limits; gains (here and in gains files) from 0 to 1000 (kMaxGain). The URDF's own limits are in
-// urdf.hpp, those of every JSON file in json_input.hpp.
+// rectangles within +-1000 m (kMaxLength); at most 16 soles; max_acceleration from 1e-6 to 1e6;
+// posture values within the joint's limits; gains (here and in gains files) from 0 to 1000
+// (kMaxGain). The URDF's own limits are in urdf.hpp, those of every JSON file in json_input.hpp.
 #pragma once
 
 #include <jointly/core/controller.hpp>
@@ -67,6 +70,7 @@ constexpr std::size_t kMaxSoles = 16;
 constexpr double kMaxGain = 1000;
 constexpr std::size_t kMaxBodyShapes = 1000;
 constexpr std::size_t kMaxStallDetours = 16;
+constexpr double kMinAcceleration = 1e-6, kMaxAcceleration = 1e6;
 
 // Profiles (profile.cpp). "hrp2" is the built-in HRP-2; anything else is a URDF file; empty: the
 // profile's "urdf" (relative to the profile), else the built-in HRP-2. The profile, when given, is
