@@ -103,6 +103,8 @@ TEST_F(TaskCli, BadTasksAreNamedWithTheirKeyAndValue) {
   expect_bad_task(R"({"waypoints": []})", "waypoints");
   expect_bad_task(R"({"waypoints": [[0.3, -0.3, 0.8]], "switch_radius": 0})", "switch_radius");
   expect_bad_task(R"({"waypoints": [[0.3, -0.3, 0.8]], "switch_radius": -0.01})", "switch_radius");
+  expect_bad_task(R"({"waypoints": [[0.3, -0.3, 0.8]], "lead": 1})", "lead");
+  expect_bad_task(R"({"waypoints": [[0.3, -0.3, 0.8]], "lead": -0.5})", "lead");
   expect_bad_task(R"({"waypoints": [[0.3, -0.3, 0.8]], "radius": 0.01})", "radius");
   expect_bad_task(R"({"curve": {"polyline": [[0, 0, 0], [0.1, 0, 0]], "spacing": 0}})", "curve.spacing");
   expect_bad_task(R"({"curve": {"polyline": [[0, 0, 0], [0.1, 0, 0]], "spacing": -1}})", "curve.spacing");

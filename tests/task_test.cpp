@@ -11,7 +11,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <utility>
+#include <vector>
 #include <numbers>
 
 namespace jointly {
@@ -179,6 +182,51 @@ TEST(TaskEpisode, TheStallDetectorWatchesTheDistanceStillToGoNotTheActiveWaypoin
   for (std::size_t k = 20; k < e.trace.size(); k += 10)
     active_distance_would_stall |= e.trace[k - 10].target_distance - e.trace[k].target_distance < options.stall_progress;
   EXPECT_TRUE(active_distance_would_stall) << "the case does not exercise the detector";
+}
+
+// Where along `w` the point p lies (it must lie on the polyline, to 1e-12 m): its arc length.
+double arc_of_point_on(const std::vector<Vec3>& w, const Vec3& p) {
+  double arc = 0;
+  for (std::size_t k = 1; k < w.size(); ++k) {
+    const Vec3 piece = w[k] - w[k - 1];
+    const double t = std::clamp((p - w[k - 1]).dot(piece) / piece.squaredNorm(), 0.0, 1.0);
+    if ((w[k - 1] + t * piece - p).norm() < 1e-12) return arc + t * piece.norm();
+    arc += piece.norm();
+  }
+  ADD_FAILURE() << "not on the path: " << p.transpose();
+  return arc;
+}
+
+// The attractor the agents read (the shared target) on every cycle of a path, with the active
+// waypoint of the same cycle.
+std::vector<std::pair<Vec3, int>> attractors(const Task& task) {
+  std::vector<Vec3> seen;
+  const Episode e = hrp2().reach(task, {}, [&seen](const CycleState& s) { seen.push_back(s.agents.shared.target); });
+  EXPECT_EQ(e.outcome, Outcome::reached);
+  std::vector<std::pair<Vec3, int>> out;
+  for (std::size_t c = 0; c < e.trace.size(); ++c) out.emplace_back(seen[c], e.trace[c].waypoint);
+  return out;
+}
+
+TEST(TaskEpisode, TheAttractorGlidesAlongThePathNeverMoreThanTheLeadBeyondTheActiveWaypoint) {
+  Task task;
+  task.waypoints = sample_polyline({{0.3, -0.3, 0.8}, {0.3, -0.1, 0.8}, {0.3, -0.1, 1.0}}, 0.03);
+  std::vector<double> at{0};
+  for (std::size_t k = 1; k < task.waypoints.size(); ++k) at.push_back(at.back() + (task.waypoints[k] - task.waypoints[k - 1]).norm());
+  int between = 0;
+  for (const auto& [attractor, active] : attractors(task)) {
+    if (active == 0) {
+      ASSERT_EQ(attractor, task.waypoints[0]);  // the hand is not on the path yet
+      continue;
+    }
+    const double arc = arc_of_point_on(task.waypoints, attractor);
+    ASSERT_LE(arc, at[active] + task.lead * task.switch_radius + 1e-12) << "waypoint " << active;
+    between += (attractor - task.waypoints[active]).norm() > 1e-6;
+  }
+  EXPECT_GT(between, 20);  // it glides: most cycles' attractor is no waypoint
+  // The paper's attractor: the active waypoint itself, on every cycle.
+  task.lead = 0;
+  for (const auto& [attractor, active] : attractors(task)) ASSERT_EQ(attractor, task.waypoints[active]);
 }
 
 TEST(TaskEpisode, FinalDistanceIsThePathStillToGo) {

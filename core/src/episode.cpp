@@ -43,6 +43,38 @@ std::size_t first_not_passed(const Task& task, std::size_t active, const Vec3& h
   return active;
 }
 
+// Following the path: where along the waypoint polyline the hand is, and the point `lead`
+// further on that the agents are attracted by. The hand's nearest point is sought on one segment,
+// walking forward only; the attractor never goes more than `lead` beyond the active waypoint, so a
+// hand that falls behind it still closes on it.
+struct PathFollower {
+  std::vector<double> at;   // at[k]: the arc length from waypoint 0 to waypoint k
+  std::size_t segment = 1;  // the segment waypoint[segment - 1] -> waypoint[segment] the hand is on
+
+  double position(const std::vector<Vec3>& w, const Vec3& hand) {
+    for (;; ++segment) {
+      const Vec3 piece = w[segment] - w[segment - 1];
+      const double length = at[segment] - at[segment - 1];
+      const double along = length > 0 ? (hand - w[segment - 1]).dot(piece) / length : 0.0;
+      if (along <= length || segment + 1 == w.size()) return at[segment - 1] + std::clamp(along, 0.0, length);
+    }
+  }
+  // The point at arc length `arc`, sought from segment `from` on.
+  Vec3 point(const std::vector<Vec3>& w, double arc, std::size_t from) const {
+    std::size_t k = from;
+    while (k + 1 < w.size() && arc > at[k]) ++k;
+    const double length = at[k] - at[k - 1];
+    if (arc >= at[k] || length <= 0) return w[k];
+    return w[k - 1] + (std::max(0.0, arc - at[k - 1]) / length) * (w[k] - w[k - 1]);
+  }
+  Vec3 attractor(const Task& task, std::size_t active, const Vec3& hand, double lead) {
+    const std::vector<Vec3>& w = task.waypoints;
+    if (active == 0 || lead <= 0) return w[active];
+    // The hand's nearest point may still lie on a segment before the active one, or past it.
+    return point(w, std::min(position(w, hand), at[active]) + lead, std::min(segment, active));
+  }
+};
+
 // The feet as sense() measured them.
 void track_feet(const HoldsData& holds, Episode& e) {
   for (const HoldError& err : holds.errors) {
@@ -73,7 +105,8 @@ Episode run_episode(const Model& model, const Controller& controller, const Eige
   e.min_support_margin = std::numeric_limits<double>::infinity();
   // What the stall detector watches: the distance to the detour during one, else the distance
   // still to go; and its window, where it started and that distance then.
-  const auto watched = [&] { return shared.target_distance + (detour ? 0.0 : beyond[active]); };
+  const auto to_waypoint = [&] { return (shared.hand - task.waypoints[active]).norm(); };
+  const auto watched = [&] { return detour ? shared.target_distance : to_waypoint() + beyond[active]; };
   int window_start = 0;
   double watched_at_start = std::numeric_limits<double>::infinity();
   const auto head_for = [&](const Vec3& attractor) {
@@ -81,28 +114,28 @@ Episode run_episode(const Model& model, const Controller& controller, const Eige
     window_start = e.cycles;
     watched_at_start = watched();
   };
+  const double lead = task.lead * task.switch_radius;
+  PathFollower path{std::vector<double>(beyond.size())};
+  for (std::size_t k = 0; k < beyond.size(); ++k) path.at[k] = beyond[0] - beyond[k];
   for (e.cycles = 0;; ++e.cycles) {
-    sense(model, controller, detour ? *detour : task.waypoints[active], state);
-    if (detour) {
-      if (shared.target_distance < task.switch_radius) {
-        detour.reset();
-        head_for(task.waypoints[active]);
-      }
-    } else if (const std::size_t next = first_not_passed(task, active, shared.hand); next != active) {
-      active = next;
-      retarget(model, state.kinematics, task.waypoints[active], state.agents);  // this cycle's step already heads for it
+    const Vec3 hand = world_point(model, state.kinematics, controller.hand);
+    if (!detour) active = first_not_passed(task, active, hand);
+    sense(model, controller, detour ? *detour : path.attractor(task, active, hand, lead), state);
+    if (detour && shared.target_distance < task.switch_radius) {
+      detour.reset();
+      head_for(path.attractor(task, active, shared.hand, lead));
     }
     if (state.speed.active) {
       state.speed.desired = commanded_speed(task.speed, e.cycles * controller.period, speed_path,
-                                            shared.target_distance + beyond[active]);
+                                            to_waypoint() + beyond[active]);
       adapt_speed(controller, state);
     }
     if (observe) observe(state);
     if (options.record) e.trace.push_back(record_of(state, active, detour ? e.detours : 0));
     track_feet(state.holds, e);
     if (shared.balance) e.min_support_margin = std::min(e.min_support_margin, shared.support.edge_distance);
-    const double to_waypoint = detour ? (shared.hand - task.waypoints[active]).norm() : shared.target_distance;
-    e.final_distance = to_waypoint + beyond[active];
+    const double distance_left = to_waypoint();
+    e.final_distance = distance_left + beyond[active];
     if (shared.balance && shared.support.edge_distance < 0) {
       e.outcome = Outcome::fell;
       break;
@@ -113,7 +146,7 @@ Episode run_episode(const Model& model, const Controller& controller, const Eige
       e.outcome = Outcome::collided;
       break;
     }
-    if (active == last && to_waypoint < options.tolerance) {
+    if (active == last && distance_left < options.tolerance) {
       e.outcome = Outcome::reached;
       break;
     }
@@ -129,7 +162,7 @@ Episode run_episode(const Model& model, const Controller& controller, const Eige
       const bool slow = progress < std::max(options.stall_progress, kDetourPace * distance);
       if (detour && slow) {
         detour.reset();
-        head_for(task.waypoints[active]);
+        head_for(path.attractor(task, active, shared.hand, lead));
       } else if (detour_left && slow) {
         detour = task.waypoints[active] + controller.stall_detours[e.detours++];
         head_for(*detour);

@@ -95,13 +95,14 @@ Json speed_profile_json(const SpeedProfile& p) {
 
 
 Task read_task(const Json& json, const std::string& where) {
-  require_object(json, where, {"waypoints", "curve", "switch_radius", "speed", "obstacles"});
+  require_object(json, where, {"waypoints", "curve", "switch_radius", "lead", "speed", "obstacles"});
   if (json.contains("waypoints") == json.contains("curve"))
     throw InputError(where + ": expected one of waypoints and curve, got " + shown(json));
   Task task;
   task.waypoints = json.contains("waypoints") ? points(json["waypoints"], key_path(where, "waypoints"))
                                               : curve(json["curve"], key_path(where, "curve"));
   if (json.contains("switch_radius")) task.switch_radius = length(json, "switch_radius", where);
+  if (json.contains("lead")) task.lead = number_within(json["lead"], key_path(where, "lead"), 0, kMaxLead);
   if (json.contains("speed")) task.speed = read_speed_profile(json["speed"], key_path(where, "speed"));
   if (json.contains("obstacles")) task.obstacles = read_obstacles(json["obstacles"], key_path(where, "obstacles"));
   return task;
@@ -110,7 +111,8 @@ Task read_task(const Json& json, const std::string& where) {
 Task load_task(const std::string& path) { return read_task(read_json_file(path), path); }
 
 Json task_json(const Task& task) {
-  Json j = {{"waypoints", points_json(task.waypoints)}, {"switch_radius", task.switch_radius}, {"speed", speed_profile_json(task.speed)}};
+  Json j = {{"waypoints", points_json(task.waypoints)}, {"switch_radius", task.switch_radius}, {"lead", task.lead},
+            {"speed", speed_profile_json(task.speed)}};
   if (!task.obstacles.empty()) j["obstacles"] = obstacles_json(task.obstacles);
   return j;
 }

@@ -1,7 +1,10 @@
 // A task generalises the point target (paper, sections 5.2 and 5.3): an ordered list of
-// waypoints whose last is the target, and how fast the hand should go. The agents are attracted
-// by the first waypoint not yet passed; a waypoint counts as passed once the hand is within
-// `switch_radius` of it, except the last, which uses the episode's tolerance.
+// waypoints whose last is the target, and how fast the hand should go. The active waypoint is the
+// first not yet passed; a waypoint counts as passed once the hand is within `switch_radius` of it,
+// except the last, which uses the episode's tolerance. The paper attracts the agents by the active
+// waypoint itself; here, once the hand is on the path (past the first waypoint), they are attracted
+// by a point `lead` switching radii further along the path than the hand's nearest point on it,
+// and never more than that beyond the active waypoint.
 #pragma once
 
 #include <jointly/core/collision.hpp>
@@ -16,6 +19,9 @@ namespace jointly {
 struct Task {
   std::vector<Vec3> waypoints;  // never empty; the last is the target
   double switch_radius = 0.02;  // m
+  // How far ahead of the hand's nearest point on the path the agents' attractor glides, in
+  // switching radii, [0, 1): 0 is the paper's attractor, the active waypoint itself (run_episode).
+  double lead = 0.75;
   SpeedProfile speed;           // shape none: the agents' own speed
   std::vector<Shape> obstacles; // world frame: what the robot's bodies must keep clear of
 

@@ -4,13 +4,16 @@
 //    "curve": {"polyline": [[x, y, z], ...], "spacing": m}                      or, instead, a curve
 //    "curve": {"circle": {"centre": [x, y, z], "normal": [x, y, z], "radius": m}, "spacing": m},
 //    "switch_radius": m,                                                        default 0.02
+//    "lead": how far ahead of the hand the attractor glides, in switching radii, default 0.75
+//            (core/task.hpp; 0: the paper's attractor, the active waypoint itself)
 //    "speed": {"shape": "constant", "speed": m/s, "mode": "central" | "distributed"}
 //             {"shape": "minimum_jerk", "duration": s, "mode": ...}   or {"shape": "none"},
 //    "obstacles": [shape, ...]}     spheres, capsules, boxes, half-spaces in the world (shape_json.hpp)
 //
 // Exactly one of waypoints and curve; curves are sampled as core/task.hpp says. Ranges: 1 to
 // kMaxTaskWaypoints waypoints or polyline points, and as many samples at most; coordinates within
-// +-1000 m (kMaxLength); switch_radius, spacing and radius 1e-9 to 1000 m; a normal at least
+// +-1000 m (kMaxLength); switch_radius, spacing and radius 1e-9 to 1000 m; lead 0 to 0.99 (below
+// one radius, so that a hand closing on the attractor passes the waypoint); a normal at least
 // 1e-9 long; speed 1e-9 to 1000 m/s; duration 1e-9 to 1e6 s; mode default central.
 #pragma once
 
@@ -25,6 +28,7 @@ namespace jointly {
 
 constexpr std::size_t kMaxTaskWaypoints = 10000;
 constexpr double kMinTaskLength = 1e-9;    // m: switch radius, spacing, radius, normal
+constexpr double kMaxLead = 0.99;          // switching radii
 constexpr double kMinSpeed = 1e-6, kMaxSpeed = 100;        // m/s, here and for reach's --speed
 constexpr double kMinDuration = 1e-3, kMaxDuration = 1e4;  // s, here and for reach's --duration
 
