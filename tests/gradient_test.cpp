@@ -98,9 +98,13 @@ TEST_F(Hrp2Gradients, SubtreeMessagesAddUpTheBodiesBeyondEachJoint) {
     }
     const Subtree& s = state.agents.subtree[i];
     EXPECT_NEAR(s.mass, mass, 1e-12) << model.joints[i].name;
-    // The agent holds its subtree's first moment in its own frame.
-    const Vec3 world_moment = d.world_from_body[i].rotation * s.first_moment + s.mass * d.world_from_body[i].translation;
-    EXPECT_LT((world_moment - moment).norm(), 1e-12) << model.joints[i].name;
+    EXPECT_LT((s.first_moment - moment).norm(), 1e-12) << model.joints[i].name;
+    // The hand point reaches exactly the agents on the hand's path.
+    const int hand = controller.hand.body;
+    EXPECT_EQ(s.has_hand, hand >= i && hand < model.joints[i].subtree_end) << model.joints[i].name;
+    if (s.has_hand) {
+      EXPECT_LT((s.hand - world_point(model, d, controller.hand)).norm(), 1e-15);
+    }
   }
   EXPECT_NEAR(state.agents.shared.total_mass, model.total_mass(), 1e-12);
   EXPECT_LT((state.agents.shared.com - center_of_mass(model, d)).norm(), 1e-12);

@@ -26,17 +26,13 @@ void track_approach(const Vec3& target, double target_distance, double period, A
   s.approach_speed = std::isinf(s.approach_speed) ? speed : s.approach_speed + (speed - s.approach_speed) / kApproachCycles;
 }
 
-Subtree own_body(const BodyMass& body, bool has_hand, const Vec3& hand_point) {
-  return {has_hand, has_hand ? hand_point : Vec3::Zero(), body.mass, body.mass * body.com};
+// Body b on its own, in the world frame: its mass, its mass times its COM, and the hand point
+// (world) if the hand is on it.
+Subtree own_body(const BodyMass& body, const Frame& world_from_body, bool has_hand, const Vec3& hand) {
+  return {has_hand, has_hand ? hand : Vec3::Zero(), body.mass, body.mass * world_from_body.act(body.com)};
 }
 
 }  // namespace
-
-Subtree Subtree::seen_from_parent(const Model& model, const Data& data, int i) const {
-  const Vec3 offset = joint_offset(model, data, i);
-  return {has_hand, has_hand ? Vec3(joint_rotate(model, data, i, hand) + offset) : Vec3::Zero(), mass,
-          joint_rotate(model, data, i, first_moment) + mass * offset};
-}
 
 void Subtree::add(const Subtree& child) {
   if (child.has_hand) {
@@ -65,20 +61,21 @@ AgentData make_agent_data(const Model& model) {
 
 void backward_sweep(const Model& model, const Data& data, const BodyPoint& hand, AgentData& agents) {
   const int n = model.size();
-  for (int i = 0; i < n; ++i) agents.subtree[i] = own_body(model.bodies[i], hand.body == i, hand.point);
-  agents.root = own_body(model.root_body, hand.body < 0, hand.point);
+  const Vec3 hand_point = world_point(model, data, hand);
+  for (int i = 0; i < n; ++i)
+    agents.subtree[i] = own_body(model.bodies[i], data.world_from_body[i], hand.body == i, hand_point);
+  agents.root = own_body(model.root_body, model.world_from_root, hand.body < 0, hand_point);
   // Children come after their parent, so walking backwards hands every message over complete.
   for (int i = n - 1; i >= 0; --i) {
-    const Subtree message = agents.subtree[i].seen_from_parent(model, data, i);
     const int parent = model.joints[i].parent;
-    (parent >= 0 ? agents.subtree[parent] : agents.root).add(message);
+    (parent >= 0 ? agents.subtree[parent] : agents.root).add(agents.subtree[i]);
   }
 }
 
-void share(const Model& model, const SupportPolygon& support, const Vec3& target, double period, AgentData& agents) {
+void share(const SupportPolygon& support, const Vec3& target, double period, AgentData& agents) {
   SharedState& s = agents.shared;
   const Subtree& all = agents.root;
-  const Vec3 hand = model.world_from_root.act(all.hand);
+  const Vec3& hand = all.hand;
   const double target_distance = (hand - target).norm();
   s.hand_velocity_known = agents.shared_before;
   s.hand_velocity = s.hand_velocity_known ? Vec3((hand - s.hand) / period) : Vec3::Zero();
@@ -87,7 +84,7 @@ void share(const Model& model, const SupportPolygon& support, const Vec3& target
   s.target = target;
   s.hand = hand;
   s.total_mass = all.mass;
-  s.com = model.world_from_root.act(all.first_moment / all.mass);
+  s.com = all.first_moment / all.mass;
   s.target_distance = target_distance;
   s.balance = !support.empty();
   if (!s.balance) return;
@@ -112,13 +109,13 @@ void agent_gradients(const Model& model, const Data& data, AgentData& agents) {
   for (int i = 0; i < model.size(); ++i) {
     const JointModel& joint = model.joints[i];
     const Subtree& sub = agents.subtree[i];
-    const Mat3& r = data.world_from_body[i].rotation;
-    // Eq. 3: only i-1T_i depends on q_i. Its derivative applied to a point p of the subtree is
-    // a x p for a revolute joint and a for a prismatic one, in the body frame.
-    const bool revolute = joint.type == JointType::revolute;
+    const Frame& frame = data.world_from_body[i];
+    // Eq. 3: only i-1T_i depends on q_i. Turning about the world axis w through the joint moves a
+    // point p of the subtree by w x (p - joint) per radian; sliding along it, by w.
+    const Vec3 axis = frame.rotation * joint.axis;
     const Vec3 d_hand = !sub.has_hand ? Vec3::Zero()
-                        : revolute    ? Vec3(r * joint.axis.cross(sub.hand))
-                                      : Vec3(r * joint.axis);
+                        : joint.type == JointType::revolute ? Vec3(axis.cross(sub.hand - frame.translation))
+                                                            : axis;
     const Vec3 d_moment = moment_derivative(model, data, agents, i);
     agents.hand_derivative[i] = d_hand;
     agents.moment_derivatives[i] = d_moment;
@@ -130,15 +127,16 @@ void agent_gradients(const Model& model, const Data& data, AgentData& agents) {
 Vec3 moment_derivative(const Model& model, const Data& data, const AgentData& agents, int i) {
   const JointModel& joint = model.joints[i];
   const Subtree& sub = agents.subtree[i];
-  const Mat3& r = data.world_from_body[i].rotation;
-  return joint.type == JointType::revolute ? Vec3(r * joint.axis.cross(sub.first_moment))
-                                           : Vec3(r * joint.axis * sub.mass);
+  const Frame& frame = data.world_from_body[i];
+  const Vec3 axis = frame.rotation * joint.axis;
+  return joint.type == JointType::revolute ? Vec3(axis.cross(sub.first_moment - sub.mass * frame.translation))
+                                           : Vec3(sub.mass * axis);
 }
 
 void agents_sense(const Model& model, const Data& data, const BodyPoint& hand,
                   const SupportPolygon& support, const Vec3& target, double period, AgentData& agents) {
   backward_sweep(model, data, hand, agents);
-  share(model, support, target, period, agents);
+  share(support, target, period, agents);
   agent_gradients(model, data, agents);
 }
 

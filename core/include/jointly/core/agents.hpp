@@ -3,13 +3,16 @@
 // One agent per actuated joint. In a cycle:
 //  1. forward sweep, root to leaves: agent i is handed 0T_{i-1} (its parent body's world frame),
 //     computes its own transform from its own q_i, and hands 0T_i to its children;
-//  2. backward sweep, leaves to root: agent i hands its parent what lies beyond it, expressed in
-//     the parent's frame: the hand point (if the hand is in its subtree), and the mass and first
-//     mass moment of its subtree. This is i-1T_n of the paper, plus what the COM objective needs;
+//  2. backward sweep, leaves to root: agent i hands its parent what lies beyond it, in the world
+//     frame every agent is handed: the hand point (if the hand is in its subtree), and the mass
+//     and first mass moment of its subtree. This is the paper's iT_n, plus what the COM objective
+//     needs; kept in world coordinates rather than the parent's frame, nothing has to be turned
+//     on its way up;
 //  3. the root turns the totals into the shared values (hand and COM positions, gamma, and the
 //     hand's velocity from one cycle to the next), which are propagated to every agent like the
 //     target itself (section 3.1);
-//  4. each agent computes dP/dq_i by eq. 3 from its own frame and its subtree only, and its step
+//  4. each agent computes dP/dq_i by eq. 3 from its own frame and its subtree only (its axis in the
+//     world, crossed with the subtree's point less its joint's position), and its step
 //     by eq. 1, 2 and 4. No agent reads another agent's q or a Jacobian.
 #pragma once
 
@@ -22,16 +25,14 @@
 
 namespace jointly {
 
-// What an agent's subtree amounts to, in that agent's body frame; the message to its parent is the
-// same thing expressed in the parent's frame.
+// What an agent's subtree amounts to, in the world frame; it is also the agent's message to its
+// parent.
 struct Subtree {
   bool has_hand = false;
-  Vec3 hand = Vec3::Zero();
+  Vec3 hand = Vec3::Zero();          // world
   double mass = 0;
-  Vec3 first_moment = Vec3::Zero();  // sum of m_k c_k
+  Vec3 first_moment = Vec3::Zero();  // sum of m_k c_k, c_k in the world frame
 
-  // Agent i's message: its subtree in its parent's frame, through its own transform i-1 T_i.
-  Subtree seen_from_parent(const Model& model, const Data& data, int i) const;
   void add(const Subtree& child);
 };
 
@@ -89,7 +90,7 @@ void backward_sweep(const Model& model, const Data& data, const BodyPoint& hand,
 
 // Step 3: the root's totals become the shared state; the hand's velocity is its displacement
 // since the last share() over `period` (sharing once per cycle).
-void share(const Model& model, const SupportPolygon& support, const Vec3& target, double period, AgentData& agents);
+void share(const SupportPolygon& support, const Vec3& target, double period, AgentData& agents);
 
 // A new target for the agents within a cycle (a waypoint just passed): the shared target and its
 // distance, then the gradients; what was sensed of the body (hand velocity included) is kept.
