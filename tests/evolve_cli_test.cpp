@@ -144,6 +144,10 @@ TEST_F(Evolve, ConfigErrorsNameTheirKey) {
   rejected(R"({"scenario": {"targets": [[0.3, -0.3, 0.8]], "failure_sets": [["KNEE"]]}, "fitness": "energy"})", {"KNEE"});
   rejected(R"({"scenario": "missing.json", "fitness": "energy"})", {"missing.json"});
   rejected(R"({)" + scenario + R"(, "fitness": "energy", "gene_bounds": [0, -4]})", {"gene_bounds"});
+  rejected(R"({)" + scenario + R"(, "fitness": "time", "chatter_bounds": {"mean": 0}})", {"chatter_bounds.mean", "0"});
+  rejected(R"({)" + scenario + R"(, "fitness": "time", "chatter_bounds": {"worst_joint": "low"}})",
+           {"chatter_bounds.worst_joint"});
+  rejected(R"({)" + scenario + R"(, "fitness": "time", "chatter_bounds": {"worst": 3}})", {"chatter_bounds", "worst", "unknown key"});
 }
 
 }  // namespace

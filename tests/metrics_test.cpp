@@ -172,6 +172,34 @@ TEST(Fitness, AMissAlwaysScoresWorseThanAnyReach) {
   EXPECT_LT(episode_score(closer, FitnessKind::energy), episode_score(farther, FitnessKind::energy));
 }
 
+// Issue 6's bounds as a run scores them: an episode within both scores its metric, one beyond
+// either kSmoothCap + (kReachedCap - kSmoothCap) e / (1 + e), e its excess over the bounds (each
+// as a share of its bound): after every reach within them, and a reach still beats any miss.
+TEST(Fitness, AReachBeyondTheChatterBoundsScoresBetweenTheSmoothReachesAndTheMisses) {
+  const ChatterBounds bounds{0.5, 3};
+  const EpisodeResult smooth{Outcome::reached, 0.005, {.time = 2.0, .chatter = 0.5, .chatter_worst_joint = 3}};
+  EpisodeResult rough = smooth;
+  rough.metrics.chatter = 0.6;              // 0.2 beyond
+  rough.metrics.chatter_worst_joint = 4.5;  // 0.5 beyond
+  EpisodeResult rougher = rough;
+  rougher.metrics.chatter_worst_joint = 12;  // 3 beyond
+  const EpisodeResult missed{Outcome::stalled, 0.011, {.time = 0.1}};
+  EXPECT_EQ(episode_score(smooth, FitnessKind::time, bounds), 2.0);
+  EXPECT_DOUBLE_EQ(episode_score(rough, FitnessKind::time, bounds), 5e4 + 5e4 * 0.7 / 1.7);
+  EXPECT_DOUBLE_EQ(episode_score(rougher, FitnessKind::time, bounds), 5e4 + 5e4 * 3.2 / 4.2);
+  EXPECT_EQ(episode_score(missed, FitnessKind::time, bounds), episode_score(missed, FitnessKind::time));
+  // Even a mean over 1000 episodes with a single miss is worse than the roughest reach.
+  rougher.metrics.chatter_worst_joint = 1e300;
+  EXPECT_LE(episode_score(rougher, FitnessKind::time, bounds), kReachedCap);
+  EXPECT_GT(episode_score(missed, FitnessKind::time, bounds) / 1000, kReachedCap);
+  // A smooth reach's metric is capped below every rough one's score; without bounds nothing changes.
+  EpisodeResult slow = smooth;
+  slow.metrics.energy = 1e6;
+  EXPECT_EQ(episode_score(slow, FitnessKind::energy, bounds), kSmoothCap);
+  EXPECT_EQ(episode_score(slow, FitnessKind::energy), kReachedCap);
+  EXPECT_EQ(episode_score(rough, FitnessKind::time), 2.0);
+}
+
 }  // namespace
 }  // namespace jointly
 

@@ -62,7 +62,8 @@ void GainProblem::evaluate_all(std::vector<Individual>& individuals, int threads
 
 bool has_heldout(const Scenario& scenario) { return !scenario.heldout.empty() || scenario.sample.targets > 0; }
 
-Evaluator heldout_evaluator(const Robot& robot, const Scenario& scenario, FitnessKind kind, std::uint64_t seed) {
+Evaluator heldout_evaluator(const Robot& robot, const Scenario& scenario, FitnessKind kind, std::uint64_t seed,
+                            const ChatterBounds& bounds) {
   Scenario judge;
   if (!scenario.heldout.empty()) {
     judge = load_scenario(scenario.heldout);
@@ -74,7 +75,7 @@ Evaluator heldout_evaluator(const Robot& robot, const Scenario& scenario, Fitnes
   }
   judge.sample = scenario.sample;
   judge.sample.targets = scenario.sample.heldout_targets;
-  Evaluator evaluator(robot, judge, kind);
+  Evaluator evaluator(robot, judge, kind, bounds);
   evaluator.set_sampled_episodes(sampled_episodes(robot, evaluator.start_posture(), judge, seed, kHeldoutStream));
   return evaluator;
 }

@@ -41,13 +41,22 @@ double metric_of(const MotionMetrics& m, FitnessKind kind) {
   return 0;
 }
 
-double episode_score(const EpisodeResult& r, FitnessKind kind) {
-  if (r.outcome == Outcome::reached) return std::min(metric_of(r.metrics, kind), kReachedCap);
+double ChatterBounds::excess(const MotionMetrics& m) const {
+  return std::max(0.0, m.chatter - mean) / mean + std::max(0.0, m.chatter_worst_joint - worst_joint) / worst_joint;
+}
+
+double episode_score(const EpisodeResult& r, FitnessKind kind, const ChatterBounds& bounds) {
+  if (r.outcome == Outcome::reached) {
+    if (!bounds.any()) return std::min(metric_of(r.metrics, kind), kReachedCap);
+    const double excess = bounds.excess(r.metrics);
+    if (excess == 0) return std::min(metric_of(r.metrics, kind), kSmoothCap);
+    return kSmoothCap + (kReachedCap - kSmoothCap) * excess / (1 + excess);
+  }
   return kMissPenalty + kMissPerMetre * r.final_distance;
 }
 
-Evaluator::Evaluator(const Robot& robot, Scenario scenario, FitnessKind kind)
-    : robot_(robot), scenario_(std::move(scenario)), kind_(kind), episodes_(scenario_episodes(robot, scenario_)), fixed_episodes_(episodes_.size()),
+Evaluator::Evaluator(const Robot& robot, Scenario scenario, FitnessKind kind, ChatterBounds bounds)
+    : robot_(robot), scenario_(std::move(scenario)), kind_(kind), bounds_(bounds), episodes_(scenario_episodes(robot, scenario_)), fixed_episodes_(episodes_.size()),
       q0_(posture(robot, scenario_.start_posture.empty() ? robot.start_posture : scenario_.start_posture,
                   key_path(scenario_.source, "start_posture"))),
       stance_(stance_controller(robot, q0_, robot.default_gains)) {}
@@ -92,10 +101,10 @@ void for_each_metric(MotionMetrics& a, const MotionMetrics& b, F f) {
 Evaluation Evaluator::aggregate(const std::vector<EpisodeResult>& results) const {
   Evaluation ev;
   for (const EpisodeResult& r : results) {
-    const double score = episode_score(r, kind_);
+    const double score = episode_score(r, kind_, bounds_);
     ev.fitness += score;
     ev.worst = std::max(ev.worst, score);
-    for (std::size_t k = 0; k < kFitnessKinds.size(); ++k) ev.fitness_by_kind[k] += episode_score(r, kFitnessKinds[k]);
+    for (std::size_t k = 0; k < kFitnessKinds.size(); ++k) ev.fitness_by_kind[k] += episode_score(r, kFitnessKinds[k], bounds_);
     ev.reached += r.outcome == Outcome::reached;
     ev.collided += r.outcome == Outcome::collided;
     ev.min_clearance = std::min(ev.min_clearance, r.min_clearance);

@@ -211,8 +211,9 @@ Json result_config(const RunConfig& c) {
 Evolution::Evolution(const Robot& robot, const RunConfig& config, IslandNetwork* network)
     : robot_(robot), config_(config), network_(network), dir_(config.output) {
   const RunConfig& c = config_;
-  GainProblem gain_problem(Evaluator(robot, c.scenario, c.fitness), c.gene_min, c.gene_max, c.seed);
-  if (has_heldout(c.scenario)) judge_.emplace(heldout_evaluator(robot, c.scenario, c.fitness, c.seed), c.gene_min, c.gene_max);
+  GainProblem gain_problem(Evaluator(robot, c.scenario, c.fitness, c.chatter_bounds), c.gene_min, c.gene_max, c.seed);
+  if (has_heldout(c.scenario))
+    judge_.emplace(heldout_evaluator(robot, c.scenario, c.fitness, c.seed, c.chatter_bounds), c.gene_min, c.gene_max);
   const Genes start = gain_problem.genes(robot.default_gains);
   if (network_) {
     std::unique_ptr<Island> own = make_island(c, std::move(gain_problem), start, *network_);

@@ -61,6 +61,13 @@ void read_optimizer(const Json& o, const std::string& where, RunConfig& c) {
 
 namespace {
 
+void read_chatter_bounds(const Json& b, const std::string& where, ChatterBounds& bounds) {
+  require_object(b, where, {"mean", "worst_joint"});
+  if (b.contains("mean")) bounds.mean = number_within(b["mean"], key_path(where, "mean"), kMinChatterBound, kMaxChatterBound);
+  if (b.contains("worst_joint"))
+    bounds.worst_joint = number_within(b["worst_joint"], key_path(where, "worst_joint"), kMinChatterBound, kMaxChatterBound);
+}
+
 void read_migration(const Json& m, const std::string& where, MigrationSettings& migration) {
   require_object(m, where, {"every", "count", "topology"});
   read_integer(m, "every", where, 0, kMaxGenerations, migration.every);
@@ -108,7 +115,7 @@ void choose_nsga2(const Json& json, const std::string& where, RunConfig& c) {
 RunConfig parse_run_config(const Json& json, const std::string& where, const std::string& dir) {
   require_object(json, where, {"robot", "profile", "scenario", "fitness", "optimizer", "population", "generations",
                                "gene_bounds", "seed", "threads", "output", "checkpoint_every", "heldout_every",
-                               "migration"});
+                               "migration", "chatter_bounds"});
   RunConfig c;
   c.source = json;
   if (json.contains("robot")) c.robot = robot_relative_to(dir, text(json["robot"], key_path(where, "robot")));
@@ -133,6 +140,7 @@ RunConfig parse_run_config(const Json& json, const std::string& where, const std
   choose_nsga2(json, where, c);
   read_integer(json, "population", where, 2, kMaxPopulation, c.ga.population);
   read_integer(json, "generations", where, 0, kMaxGenerations, c.ga.generations);
+  if (json.contains("chatter_bounds")) read_chatter_bounds(json["chatter_bounds"], key_path(where, "chatter_bounds"), c.chatter_bounds);
   if (json.contains("migration")) read_migration(json["migration"], key_path(where, "migration"), c.migration);
   if (c.migration.count > c.ga.population)
     throw InputError(key_path(where, "migration.count") + ": " + std::to_string(c.migration.count) +

@@ -44,8 +44,10 @@ class GainProblem {
 
 // What judges a run's champion on episodes it never trained on: the scenario's "heldout" file's
 // episodes, then the sample block's heldout_targets sampled targets, from kHeldoutStream (a stream
-// no generation draws). False when the scenario has neither.
+// no generation draws), scored as the training episodes are (kind and chatter bounds). False when
+// the scenario has neither.
 bool has_heldout(const Scenario& scenario);
-Evaluator heldout_evaluator(const Robot& robot, const Scenario& scenario, FitnessKind kind, std::uint64_t seed);
+Evaluator heldout_evaluator(const Robot& robot, const Scenario& scenario, FitnessKind kind, std::uint64_t seed,
+                            const ChatterBounds& bounds = {});
 
 }  // namespace jointly

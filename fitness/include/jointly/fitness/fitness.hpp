@@ -7,13 +7,15 @@
 // kMissPerMetre x its final distance in m: a collision is a failure, like a fall. The fitness is
 // the mean score over the scenario's episodes, so with up to 1000 episodes any candidate that
 // reaches everywhere beats any candidate that misses once; among those that miss, fewer misses
-// and closer misses are better.
+// and closer misses are better. Under chatter bounds (ChatterBounds), a reached episode beyond
+// them scores between every reached episode within them and every miss.
 #pragma once
 
 #include <jointly/fitness/metrics.hpp>
 #include <jointly/fitness/scenario.hpp>
 
 #include <array>
+#include <cmath>
 #include <limits>
 #include <string>
 #include <string_view>
@@ -43,7 +45,25 @@ struct EpisodeResult {
   double min_clearance = std::numeric_limits<double>::infinity();
 };
 
-double episode_score(const EpisodeResult& result, FitnessKind kind);
+// Issue 6's bounds on joint chatter, in reversals per joint per second: the mean over the joints
+// (MotionMetrics::chatter) and the worst joint (chatter_worst_joint). A run may hold its reached
+// episodes to them (the run config's "chatter_bounds"). Nothing in time, distance or energy
+// counts a reversal, so without them the champions of the time and obstacle presets turned their
+// joints 1-2 times a second on average and up to 18 times on one joint.
+struct ChatterBounds {
+  double mean = std::numeric_limits<double>::infinity();
+  double worst_joint = std::numeric_limits<double>::infinity();
+  // How far beyond the bounds an episode's chatter is, each as a share of its bound, summed: 0 within.
+  double excess(const MotionMetrics& m) const;
+  bool any() const { return std::isfinite(mean) || std::isfinite(worst_joint); }
+};
+
+// Under chatter bounds a reached episode within them scores its metric capped at kSmoothCap, and
+// one beyond them kSmoothCap + (kReachedCap - kSmoothCap) x e / (1 + e), e its excess: after every
+// reach within them, still within kReachedCap, so that reaching everywhere still beats any miss.
+inline constexpr double kSmoothCap = kReachedCap / 2;
+
+double episode_score(const EpisodeResult& result, FitnessKind kind, const ChatterBounds& bounds = {});
 
 struct Evaluation {
   double fitness = 0;  // mean episode score under the evaluator's fitness
@@ -61,11 +81,12 @@ struct Evaluation {
 // The robot, shared read-only, must outlive it.
 class Evaluator {
  public:
-  Evaluator(const Robot& robot, Scenario scenario, FitnessKind kind);
+  Evaluator(const Robot& robot, Scenario scenario, FitnessKind kind, ChatterBounds bounds = {});
 
   const Robot& robot() const { return robot_; }
   const Scenario& scenario() const { return scenario_; }
   FitnessKind kind() const { return kind_; }
+  const ChatterBounds& chatter_bounds() const { return bounds_; }
 
   // The scenario's fixed episodes, then the sampled ones of the last set_sampled_episodes().
   const std::vector<EpisodeSpec>& episodes() const { return episodes_; }
@@ -81,6 +102,7 @@ class Evaluator {
   const Robot& robot_;
   Scenario scenario_;
   FitnessKind kind_;
+  ChatterBounds bounds_;
   std::vector<EpisodeSpec> episodes_;
   std::size_t fixed_episodes_;
   Eigen::VectorXd q0_;

@@ -31,6 +31,10 @@
 //                                                 "heldout" file (fitness/scenario.hpp); 0: never
 //   "migration": {"every": 5, "count": 2,         for `evolve --islands` (MPI): every `every`
 //                 "topology": "ring" | "full"}    generations each island sends its `count` best
+//   "chatter_bounds": {"mean": 0.5,               reversals per joint per second: a reached episode
+//                      "worst_joint": 3}          beyond either scores between the reached ones
+//                                                 within them and the misses (fitness.hpp); each
+//                                                 optional, none by default
 // }
 //
 // Ranges (integers are read at full width, never narrowed):
@@ -38,6 +42,7 @@
 //   generations, stall_generations, checkpoint_every, heldout_every 0 to 100000;
 //   max_evaluations 0 to 10^12, polish_evaluations 1 to 10^12;
 //   migration.every 0 (never) to 100000, migration.count 0 to population;
+//   chatter_bounds.mean and .worst_joint 1e-3 to 1e3;
 //   crossover_rate, mutation_rate, mutation_sigma 0 to 1; gene_bounds within [-12, 3] (gains up
 //   to kMaxGain); seed 0 to 2^63 - 1; threads 1 to 256.
 #pragma once
@@ -63,6 +68,7 @@ constexpr long long kMaxEvaluations = 1000000000000;
 constexpr double kMinLog10Gain = -12, kMaxLog10Gain = 3;  // 10^3 = kMaxGain
 constexpr long long kMaxSeed = std::numeric_limits<long long>::max();
 constexpr long long kMaxThreads = 256;
+constexpr double kMinChatterBound = 1e-3, kMaxChatterBound = 1e3;  // reversals per joint per second
 
 struct RunConfig {
   std::string robot;  // empty: the profile's "urdf", else hrp2
@@ -83,6 +89,7 @@ struct RunConfig {
   int checkpoint_every = 5;
   MigrationSettings migration;
   int heldout_every = 5;
+  ChatterBounds chatter_bounds;  // none unless the config sets them
   Json source;  // the config as read (scenario inlined), kept in alpha.json
 };
 
