@@ -32,6 +32,18 @@ Subtree own_body(const BodyMass& body, const Frame& world_from_body, bool has_ha
   return {has_hand, has_hand ? hand : Vec3::Zero(), body.mass, body.mass * world_from_body.act(body.com)};
 }
 
+// A joint's axis in the world frame, from its body's rotation: a signed column for a coordinate
+// axis (the same numbers as the product, without it).
+Vec3 world_axis(const JointModel& joint, const Mat3& rotation) {
+  if (joint.axis_kind == JointModel::AxisKind::general) return rotation * joint.axis;
+  return joint.axis_sign * rotation.col(static_cast<int>(joint.axis_kind));
+}
+
+// Eq. 3 on the subtree's first mass moment, about `axis` through the joint at `origin` (world).
+Vec3 moment_derivative_about(bool revolute, const Vec3& axis, const Vec3& origin, const Subtree& sub) {
+  return revolute ? Vec3(axis.cross(sub.first_moment - sub.mass * origin)) : Vec3(sub.mass * axis);
+}
+
 }  // namespace
 
 void Subtree::add(const Subtree& child) {
@@ -112,11 +124,10 @@ void agent_gradients(const Model& model, const Data& data, AgentData& agents) {
     const Frame& frame = data.world_from_body[i];
     // Eq. 3: only i-1T_i depends on q_i. Turning about the world axis w through the joint moves a
     // point p of the subtree by w x (p - joint) per radian; sliding along it, by w.
-    const Vec3 axis = frame.rotation * joint.axis;
-    const Vec3 d_hand = !sub.has_hand ? Vec3::Zero()
-                        : joint.type == JointType::revolute ? Vec3(axis.cross(sub.hand - frame.translation))
-                                                            : axis;
-    const Vec3 d_moment = moment_derivative(model, data, agents, i);
+    const Vec3 axis = world_axis(joint, frame.rotation);
+    const bool revolute = joint.type == JointType::revolute;
+    const Vec3 d_hand = !sub.has_hand ? Vec3::Zero() : revolute ? Vec3(axis.cross(sub.hand - frame.translation)) : axis;
+    const Vec3 d_moment = moment_derivative_about(revolute, axis, frame.translation, sub);
     agents.hand_derivative[i] = d_hand;
     agents.moment_derivatives[i] = d_moment;
     agents.grad_target[i] = toward_target.dot(d_hand);
@@ -126,11 +137,9 @@ void agent_gradients(const Model& model, const Data& data, AgentData& agents) {
 
 Vec3 moment_derivative(const Model& model, const Data& data, const AgentData& agents, int i) {
   const JointModel& joint = model.joints[i];
-  const Subtree& sub = agents.subtree[i];
   const Frame& frame = data.world_from_body[i];
-  const Vec3 axis = frame.rotation * joint.axis;
-  return joint.type == JointType::revolute ? Vec3(axis.cross(sub.first_moment - sub.mass * frame.translation))
-                                           : Vec3(sub.mass * axis);
+  return moment_derivative_about(joint.type == JointType::revolute, world_axis(joint, frame.rotation), frame.translation,
+                                 agents.subtree[i]);
 }
 
 void agents_sense(const Model& model, const Data& data, const BodyPoint& hand,
