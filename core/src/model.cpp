@@ -181,28 +181,6 @@ inline void local_transform(const JointModel& j, double q, double c, double s, F
 
 }  // namespace
 
-Vec3 joint_rotate(const Model& model, const Data& data, int i, const Vec3& v) {
-  const JointModel& j = model.joints[i];
-  const double c = data.cos_q[i], s = j.axis_sign * data.sin_q[i];
-  Vec3 turned;
-  if (j.type == JointType::prismatic) {
-    turned = v;
-  } else {
-    switch (j.axis_kind) {  // rotation about x, y or z: two coordinates turn
-      case JointModel::AxisKind::x: turned = {v.x(), c * v.y() - s * v.z(), s * v.y() + c * v.z()}; break;
-      case JointModel::AxisKind::y: turned = {c * v.x() + s * v.z(), v.y(), c * v.z() - s * v.x()}; break;
-      case JointModel::AxisKind::z: turned = {c * v.x() - s * v.y(), s * v.x() + c * v.y(), v.z()}; break;
-      case JointModel::AxisKind::general: turned = axis_rotation(j.axis, c, s) * v; break;
-    }
-  }
-  return j.placement_is_translation ? turned : Vec3(j.placement.rotation * turned);
-}
-
-Vec3 joint_offset(const Model& model, const Data& data, int i) {
-  const JointModel& j = model.joints[i];
-  return j.type == JointType::prismatic ? j.placement.act(j.axis * data.q[i]) : j.placement.translation;
-}
-
 void forward_kinematics(const Model& model, Data& data) { forward_kinematics(model, data, 0, model.size()); }
 
 void forward_kinematics(const Model& model, Data& data, int first, int last) {

@@ -101,11 +101,6 @@ void move_joint(const Model& model, Data& data, int i, double dq);
 // nearest its current angle: q moves by the angle between the cached pair and (c, s).
 void turn_joint(Data& data, int i, double c, double s);
 
-// Agent i's own transform i-1 T_i = placement * motion(q_i), computed from its q_i alone, applied
-// to a point p of body i: joint_rotate(p) + joint_offset(). Both take a few multiplications.
-Vec3 joint_rotate(const Model& model, const Data& data, int i, const Vec3& v);
-Vec3 joint_offset(const Model& model, const Data& data, int i);
-
 // World frame of every body from the current q (the forward sweep of the agents, run on its own).
 void forward_kinematics(const Model& model, Data& data);
 // The same for joints [first, last) only, whose parents' frames are current.

@@ -86,7 +86,6 @@ class Evaluator {
   const Robot& robot() const { return robot_; }
   const Scenario& scenario() const { return scenario_; }
   FitnessKind kind() const { return kind_; }
-  const ChatterBounds& chatter_bounds() const { return bounds_; }
 
   // The scenario's fixed episodes, then the sampled ones of the last set_sampled_episodes().
   const std::vector<EpisodeSpec>& episodes() const { return episodes_; }
