@@ -1,11 +1,14 @@
 // The agents' gradients (eq. 2 and 3, both objectives) against central finite differences of the
-// true distances, and the backward-sweep messages against sums over the bodies they stand for.
+// true distances, the backward-sweep messages against sums over the bodies they stand for, and
+// each agent's gradients against a world in which it sees nothing but what it is handed.
 #include "support/random_posture.hpp"
 
 #include <jointly/core/agents.hpp>
 #include <jointly/robots/robot.hpp>
 
 #include <gtest/gtest.h>
+
+#include <limits>
 
 namespace jointly {
 namespace {
@@ -108,6 +111,36 @@ TEST_F(Hrp2Gradients, SubtreeMessagesAddUpTheBodiesBeyondEachJoint) {
   }
   EXPECT_NEAR(state.agents.shared.total_mass, model.total_mass(), 1e-12);
   EXPECT_LT((state.agents.shared.com - center_of_mass(model, d)).norm(), 1e-12);
+}
+
+// Locality: agent i's gradients are the same when every other body's frame, every other agent's
+// subtree message and every joint angle are NaN. It reads only its own world frame (handed down
+// by its parent and its own transform), its own subtree's message and the shared state.
+TEST_F(Hrp2Gradients, EachAgentReadsOnlyItsOwnFrameItsOwnMessageAndTheSharedState) {
+  const Model& model = robot.model;
+  CycleState state = make_cycle_state(model, testing::random_posture(model, rng));
+  sense(model, controller, Vec3(0.3, -0.2, 0.5), state);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const Frame unknown{Mat3::Constant(nan), Vec3::Constant(nan)};
+  const Subtree unheard{true, Vec3::Constant(nan), nan, Vec3::Constant(nan)};
+  for (int i = 0; i < model.size(); ++i) {
+    Data blind = state.kinematics;
+    AgentData agents = state.agents;
+    blind.q.setConstant(nan);
+    blind.cos_q.setConstant(nan);
+    blind.sin_q.setConstant(nan);
+    for (int k = 0; k < model.size(); ++k) {
+      if (k == i) continue;
+      blind.world_from_body[k] = unknown;
+      agents.subtree[k] = unheard;
+    }
+    agent_gradients(model, blind, agents);
+    const std::string& name = model.joints[i].name;
+    EXPECT_EQ(agents.grad_target[i], state.agents.grad_target[i]) << name;
+    EXPECT_EQ(agents.grad_com[i], state.agents.grad_com[i]) << name;
+    EXPECT_EQ(agents.hand_derivative[i], state.agents.hand_derivative[i]) << name;
+    EXPECT_EQ(agents.moment_derivatives[i], state.agents.moment_derivatives[i]) << name;
+  }
 }
 
 }  // namespace
