@@ -32,13 +32,6 @@ Subtree own_body(const BodyMass& body, const Frame& world_from_body, bool has_ha
   return {has_hand, has_hand ? hand : Vec3::Zero(), body.mass, body.mass * world_from_body.act(body.com)};
 }
 
-// A joint's axis in the world frame, from its body's rotation: a signed column for a coordinate
-// axis (the same numbers as the product, without it).
-Vec3 world_axis(const JointModel& joint, const Mat3& rotation) {
-  if (joint.axis_kind == JointModel::AxisKind::general) return rotation * joint.axis;
-  return joint.axis_sign * rotation.col(static_cast<int>(joint.axis_kind));
-}
-
 // Eq. 3 on the subtree's first mass moment, about `axis` through the joint at `origin` (world).
 Vec3 moment_derivative_about(bool revolute, const Vec3& axis, const Vec3& origin, const Subtree& sub) {
   return revolute ? Vec3(axis.cross(sub.first_moment - sub.mass * origin)) : Vec3(sub.mass * axis);

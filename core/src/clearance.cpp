@@ -154,7 +154,7 @@ void sense_clearance(const Model& model, const CollisionModel& collision, const 
   for (int i = 0; i < model.size(); ++i) {
     const JointModel& joint = model.joints[i];
     const Frame& frame = data.world_from_body[i];
-    const Vec3 axis = frame.rotation * joint.axis;
+    const Vec3 axis = world_axis(joint, frame.rotation);
     c.gradient[i] = joint.type == JointType::revolute ? -axis.dot(c.moment[i] - frame.translation.cross(c.force[i]))
                                                       : -axis.dot(c.force[i]);
   }

@@ -75,7 +75,7 @@ FootJacobian<Cols> foot_jacobian(const Model& model, const Data& data, const Hol
   for (int c = 0; c < joints.size; ++c) {
     const int j = joints.index[c];
     const Frame& f = data.world_from_body[j];
-    const Vec3 w = f.rotation * model.joints[j].axis;
+    const Vec3 w = world_axis(model.joints[j], f.rotation);
     if (model.joints[j].type == JointType::revolute)
       jac.col(c) << w.cross(foot - f.translation), w;
     else

@@ -40,7 +40,7 @@ void finalize_model(Model& model) {
     if (!(std::abs(j.axis.norm() - 1) <= 1e-9)) throw InputError("joint '" + j.name + "': axis is not a unit vector");
     if (!j.placement.rotation.allFinite() || !j.placement.translation.allFinite() || !(j.lower <= j.upper) ||
         std::isnan(j.lower) || !(j.max_speed > 0 && std::isfinite(j.max_speed)) || !(j.max_acceleration > 0))
-      throw InputError("joint '" + j.name + "': a placement, limit, speed or acceleration that is not a finite number");
+      throw InputError("joint '" + j.name + "': a placement, limit or speed that is not a finite number, or an acceleration limit that is not positive");
     j.subtree_end = i + 1;
     j.axis_kind = JointModel::AxisKind::general;
     j.axis_sign = 1;

@@ -101,6 +101,13 @@ void move_joint(const Model& model, Data& data, int i, double dq);
 // nearest its current angle: q moves by the angle between the cached pair and (c, s).
 void turn_joint(Data& data, int i, double c, double s);
 
+// A joint's axis in the world frame, from the rotation of the body it moves: a signed column for a
+// coordinate axis (the same numbers as the product, without it).
+inline Vec3 world_axis(const JointModel& joint, const Mat3& rotation) {
+  if (joint.axis_kind == JointModel::AxisKind::general) return rotation * joint.axis;
+  return joint.axis_sign * rotation.col(static_cast<int>(joint.axis_kind));
+}
+
 // World frame of every body from the current q (the forward sweep of the agents, run on its own).
 void forward_kinematics(const Model& model, Data& data);
 // The same for joints [first, last) only, whose parents' frames are current.
