@@ -24,6 +24,10 @@
 //                           like-for-like ratios. The counter `exact` is the pairs measured exactly.
 //   BM_AgentSense/hrp2      sense() alone, on fixed frames: the backward sweep and the gradients.
 //   BM_AgentForward/hrp2    forward_kinematics() alone: the agents' forward sweep.
+//   BM_HoldClosure/hrp2     restore_hold() alone: the left leg's closed-form closure (its six
+//                           angles, its frames, the foot's error and the leg's limits checked),
+//                           the least a cycle that keeps the foot in place must add to the
+//                           forward sweep and sensing.
 //   BM_KdlTreeFkCom/hrp2    KDL on the KDL tree of the same URDF (tests/support KdlFlatTree):
 //                           every segment's frame and the whole-body COM, segments laid out flat
 //                           parents first, joint positions by index, nothing allocated.
@@ -327,6 +331,29 @@ void BM_AgentForwardHrp2(benchmark::State& state) {
   joint_counters(state, robot.model.size());
 }
 BENCHMARK(BM_AgentForwardHrp2)->Name("BM_AgentForward/hrp2");
+
+void BM_HoldClosureHrp2(benchmark::State& state) {
+  const Robot& robot = hrp2();
+  const Eigen::VectorXd& q0 = posture(robot, robot.start_posture);
+  const Controller controller = hrp2_controller();
+  const HoldModel& hold = controller.holds.feet.front();
+  Data data = make_data(robot.model);
+  set_configuration(robot.model, data, q0);
+  forward_kinematics(robot.model, data);
+  const HoldError before = hold_error(robot.model, data, hold);
+  // The right leg's hip moves under the left leg by a cycle's step: the closure has work to do.
+  for (int j : hold.hips) move_joint(robot.model, data, j, 1e-3);
+  forward_kinematics(robot.model, data);
+  for (auto _ : state) {
+    const HoldResult r = restore_hold(robot.model, data, hold, before, controller.locked, q0, controller.period);
+    benchmark::DoNotOptimize(r);
+    benchmark::DoNotOptimize(data.q.data());
+    benchmark::ClobberMemory();
+  }
+  if (!hold.closed_form.applies) state.SkipWithError("HRP-2's left leg should close in closed form");
+  joint_counters(state, static_cast<int>(hold.leg.size()));
+}
+BENCHMARK(BM_HoldClosureHrp2)->Name("BM_HoldClosure/hrp2");
 
 void BM_KdlTreeFkComHrp2(benchmark::State& state) {
   const Robot& robot = hrp2();
