@@ -67,13 +67,17 @@ AgentData make_agent_data(const Model& model) {
 void backward_sweep(const Model& model, const Data& data, const BodyPoint& hand, AgentData& agents) {
   const int n = model.size();
   const Vec3 hand_point = world_point(model, data, hand);
-  for (int i = 0; i < n; ++i)
-    agents.subtree[i] = own_body(model.bodies[i], data.world_from_body[i], hand.body == i, hand_point);
+  // Through locals, as in agent_gradients: Eigen's stores may alias the containers.
+  const BodyMass* const bodies = model.bodies.data();
+  const JointModel* const joints = model.joints.data();
+  const Frame* const frames = data.world_from_body.data();
+  Subtree* const subtrees = agents.subtree.data();
+  for (int i = 0; i < n; ++i) subtrees[i] = own_body(bodies[i], frames[i], hand.body == i, hand_point);
   agents.root = own_body(model.root_body, model.world_from_root, hand.body < 0, hand_point);
   // Children come after their parent, so walking backwards hands every message over complete.
   for (int i = n - 1; i >= 0; --i) {
-    const int parent = model.joints[i].parent;
-    (parent >= 0 ? agents.subtree[parent] : agents.root).add(agents.subtree[i]);
+    const int parent = joints[i].parent;
+    (parent >= 0 ? subtrees[parent] : agents.root).add(subtrees[i]);
   }
 }
 
@@ -111,20 +115,30 @@ void agent_gradients(const Model& model, const Data& data, AgentData& agents) {
   const Vec2 toward_centre = s.balance && s.com_distance > kZeroDistance
                                  ? Vec2((s.com.head<2>() - s.support_centre) / (s.com_distance * s.total_mass))
                                  : Vec2::Zero();
-  for (int i = 0; i < model.size(); ++i) {
-    const JointModel& joint = model.joints[i];
-    const Subtree& sub = agents.subtree[i];
-    const Frame& frame = data.world_from_body[i];
+  // Eigen's vector stores may alias anything, so the arrays are read through locals: otherwise
+  // every store reloads every container's data pointer and size (6.6k -> 6.2k instructions a sense).
+  const int n = model.size();
+  const JointModel* const joints = model.joints.data();
+  const Subtree* const subtrees = agents.subtree.data();
+  const Frame* const frames = data.world_from_body.data();
+  Vec3* const hand_derivatives = agents.hand_derivative.data();
+  Vec3* const moment_derivatives = agents.moment_derivatives.data();
+  double* const grad_target = agents.grad_target.data();
+  double* const grad_com = agents.grad_com.data();
+  for (int i = 0; i < n; ++i) {
+    const JointModel& joint = joints[i];
+    const Subtree& sub = subtrees[i];
+    const Frame& frame = frames[i];
     // Eq. 3: only i-1T_i depends on q_i. Turning about the world axis w through the joint moves a
     // point p of the subtree by w x (p - joint) per radian; sliding along it, by w.
     const Vec3 axis = world_axis(joint, frame.rotation);
     const bool revolute = joint.type == JointType::revolute;
     const Vec3 d_hand = !sub.has_hand ? Vec3::Zero() : revolute ? Vec3(axis.cross(sub.hand - frame.translation)) : axis;
     const Vec3 d_moment = moment_derivative_about(revolute, axis, frame.translation, sub);
-    agents.hand_derivative[i] = d_hand;
-    agents.moment_derivatives[i] = d_moment;
-    agents.grad_target[i] = toward_target.dot(d_hand);
-    agents.grad_com[i] = toward_centre.dot(d_moment.head<2>());
+    hand_derivatives[i] = d_hand;
+    moment_derivatives[i] = d_moment;
+    grad_target[i] = toward_target.dot(d_hand);
+    grad_com[i] = toward_centre.dot(d_moment.head<2>());
   }
 }
 
