@@ -67,7 +67,8 @@ AgentData make_agent_data(const Model& model) {
 void backward_sweep(const Model& model, const Data& data, const BodyPoint& hand, AgentData& agents) {
   const int n = model.size();
   const Vec3 hand_point = world_point(model, data, hand);
-  // Through locals, as in agent_gradients: Eigen's stores may alias the containers.
+  // The arrays are read through locals: Eigen's vector stores may alias anything, and every one
+  // would otherwise reload every container's data pointer and size.
   const BodyMass* const bodies = model.bodies.data();
   const JointModel* const joints = model.joints.data();
   const Frame* const frames = data.world_from_body.data();
@@ -115,8 +116,7 @@ void agent_gradients(const Model& model, const Data& data, AgentData& agents) {
   const Vec2 toward_centre = s.balance && s.com_distance > kZeroDistance
                                  ? Vec2((s.com.head<2>() - s.support_centre) / (s.com_distance * s.total_mass))
                                  : Vec2::Zero();
-  // Eigen's vector stores may alias anything, so the arrays are read through locals: otherwise
-  // every store reloads every container's data pointer and size (6.6k -> 6.2k instructions a sense).
+  // Through locals, as in backward_sweep.
   const int n = model.size();
   const JointModel* const joints = model.joints.data();
   const Subtree* const subtrees = agents.subtree.data();

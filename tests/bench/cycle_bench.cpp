@@ -340,8 +340,14 @@ void BM_HoldClosureHrp2(benchmark::State& state) {
   Data data = make_data(robot.model);
   set_configuration(robot.model, data, q0);
   forward_kinematics(robot.model, data);
+  if (!hold.closed_form.applies) {
+    state.SkipWithError("HRP-2's left leg should close in closed form");
+    return;
+  }
   const HoldError before = hold_error(robot.model, data, hold);
-  // The right leg's hip moves under the left leg by a cycle's step: the closure has work to do.
+  // The right leg's hip moves under the left leg by a cycle's step, which the first closure takes
+  // back. The closed form works out all six angles whatever the foot's error, so every later
+  // iteration costs the same.
   for (int j : hold.hips) move_joint(robot.model, data, j, 1e-3);
   forward_kinematics(robot.model, data);
   for (auto _ : state) {
@@ -350,7 +356,6 @@ void BM_HoldClosureHrp2(benchmark::State& state) {
     benchmark::DoNotOptimize(data.q.data());
     benchmark::ClobberMemory();
   }
-  if (!hold.closed_form.applies) state.SkipWithError("HRP-2's left leg should close in closed form");
   joint_counters(state, static_cast<int>(hold.leg.size()));
 }
 BENCHMARK(BM_HoldClosureHrp2)->Name("BM_HoldClosure/hrp2");
