@@ -18,12 +18,24 @@ void track_approach(const Vec3& target, double target_distance, double period, A
     s.approach_speed = std::numeric_limits<double>::infinity();
     s.approach_samples = 0;
     s.balance_zone = 1;
+    s.hand_speed_average = 0;
+    s.hand_speed_samples = 0;
+    s.carriers_reach = false;
     return;
   }
   if (target != s.target) return;  // a waypoint passed: its distance says nothing of progress
   ++s.approach_samples;
   const double speed = (s.target_distance - target_distance) / period;
   s.approach_speed = std::isinf(s.approach_speed) ? speed : s.approach_speed + (speed - s.approach_speed) / kApproachCycles;
+}
+
+// The hand speed's moving average (SharedState), from this cycle's measured velocity.
+void track_hand_speed(AgentData& agents) {
+  SharedState& s = agents.shared;
+  if (!s.hand_velocity_known) return;
+  const double speed = s.hand_velocity.norm();
+  s.hand_speed_average = s.hand_speed_samples == 0 ? speed : s.hand_speed_average + (speed - s.hand_speed_average) / kApproachCycles;
+  ++s.hand_speed_samples;
 }
 
 // Body b on its own, in the world frame: its mass, its mass times its COM, and the hand point
@@ -90,6 +102,7 @@ void share(const SupportPolygon& support, const Vec3& target, double period, Age
   s.hand_velocity_known = agents.shared_before;
   s.hand_velocity = s.hand_velocity_known ? Vec3((hand - s.hand) / period) : Vec3::Zero();
   track_approach(target, target_distance, period, agents);
+  track_hand_speed(agents);
   agents.shared_before = true;
   s.target = target;
   s.hand = hand;

@@ -75,6 +75,16 @@ void narrow_balance_zone(const CycleState& state, SharedState& shared) {
     shared.balance_zone = std::max(kNarrowestBalanceZone, shared.balance_zone * kZoneNarrowing);
 }
 
+// Whether the hip carriers pull on the target yet (controller.hpp): from the start unless they
+// wait for a stall, or where the hand is paced by its speed law or steered round obstacles, else once the hand's speed has averaged
+// below kCarrierStallSpeed over a full window. The flag never drops within an episode, so that
+// the carriers cannot cycle with the stall they answer.
+void let_carriers_reach(const Controller& controller, const CycleState& state, SharedState& shared) {
+  const bool from_start = !controller.carriers_wait_for_stall || state.speed.active || !state.clearance.obstacles.empty();
+  const bool stalled = shared.hand_speed_samples >= kApproachCycles && shared.hand_speed_average < kCarrierStallSpeed;
+  if (from_start || stalled) shared.carriers_reach = true;
+}
+
 // Whether agent i follows the objectives: neither locked nor in a held leg.
 bool agent_is_free(const Controller& controller, int i) { return !controller.locked[i] && !controller.holds.held[i]; }
 
@@ -193,6 +203,7 @@ void adapt_speed(const Controller& controller, CycleState& state) {
 void step(const Model& model, const Controller& controller, CycleState& state) {
   AgentData& a = state.agents;
   narrow_balance_zone(state, a.shared);
+  let_carriers_reach(controller, state, a.shared);
   const double gamma = a.shared.balance ? target_share(a.shared.support, a.shared.balance_zone) : 1.0;
   const Eigen::VectorXd& speed_gain = state.speed.gain;
   const double clear = state.clearance.priority;
@@ -209,7 +220,9 @@ void step(const Model& model, const Controller& controller, CycleState& state) {
       continue;
     }
     // K_s,i multiplies alpha_i (section 5.3), hence the whole of eq. 4, before the limits.
-    const double target_part = -gamma * (1 - clear) * speed_gain[i] * controller.gains.alpha_target[i] * a.grad_target[i];
+    // A hip carrier waiting for a stall keeps only the balance (let_carriers_reach).
+    const double target_weight = a.shared.carriers_reach || !controller.holds.carries_hips[i] ? gamma * (1 - clear) : 0.0;
+    const double target_part = -target_weight * speed_gain[i] * controller.gains.alpha_target[i] * a.grad_target[i];
     const double com_part = -(1 - gamma) * speed_gain[i] * controller.gains.alpha_com[i] * a.grad_com[i];
     const double clearance_part = -clearance_weight * state.clearance.gradient[i];
     // The held legs' request to keep off their limits (hold.hpp, ask_carriers), for hip carriers.

@@ -32,6 +32,7 @@ Controller stance_controller(const Robot& robot, const Eigen::VectorXd& q0, Gain
   for (int i : failed) c.locked[i] = 1;
   c.collision = robot.collision;
   c.stall_detours = robot.stall_detours;
+  c.carriers_wait_for_stall = robot.carriers_wait_for_stall;
   return c;
 }
 

@@ -60,6 +60,13 @@ struct SharedState {
   // D1 < balance_zone D2 (controller.hpp). Starts at 1 and narrows while the hand stalls; a first
   // cycle (shared_before false) puts it back.
   double balance_zone = 1;
+  // m/s: the hand's speed, a moving average over about kApproachCycles cycles (whatever its
+  // target), and how many cycles it holds; a first cycle starts it afresh.
+  double hand_speed_average = 0;
+  int hand_speed_samples = 0;
+  // Whether the hip carriers (the joints between the root and a held leg: the support leg) pull on
+  // the target too, or only keep the balance (controller.hpp). A first cycle puts it back.
+  bool carriers_reach = false;
 };
 
 // The approach speed's averaging window, in cycles.

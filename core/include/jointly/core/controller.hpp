@@ -34,6 +34,9 @@ struct Controller {
   // as offsets from the target, one per stall in this order (episode.hpp). None: a stall ends the
   // episode.
   std::vector<Vec3> stall_detours;
+  // Whether the hip carriers wait for a stall before they pull on the target (kCarrierStallSpeed
+  // below); false: eq. 4 for every agent from the start, as in the paper.
+  bool carriers_wait_for_stall = false;
 };
 
 // Checks that the sizes agree with the model; no agent is locked yet.
@@ -75,6 +78,15 @@ inline constexpr double kZoneNarrowing = 0.95;
 // agent (as when a detour turns back) crossed it, and a tolerance trial fell, until the agents'
 // speed limits came to shrink near the edge (step() below). At 0.05 a trial still fell.
 inline constexpr double kNarrowestBalanceZone = 0.1;
+
+// With Controller::carriers_wait_for_stall, the hip carriers (Holds::carries_hips: the support
+// leg) follow only eq. 4's balance part until the hand stalls: its speed, averaged over a full window of kApproachCycles cycles, below
+// kCarrierStallSpeed (SharedState::carriers_reach, which stays set for the episode). Under hand
+// speed control, and round a task's obstacles, they pull on the target from the start. Leaning
+// the body towards the hand, and back once the COM came nearer the edge than the centre, was most
+// of what the default gains' joints reversed (README, "Smooth motion"); the arm and the chest
+// reach most targets alone, and the support leg joins the ones they cannot.
+inline constexpr double kCarrierStallSpeed = 0.02;  // m/s
 
 // Eq. 4 for every agent that is neither locked nor in a held leg, multiplied by the agent's speed
 // coefficient K_s,i (1 without speed control), with the clearance objective taking the part lambda

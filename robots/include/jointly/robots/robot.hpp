@@ -63,6 +63,7 @@ struct Robot {
   Gains default_gains;
   CollisionModel collision;           // shapes and self-collision pairs (clearance.hpp)
   std::vector<Vec3> stall_detours;    // Controller::stall_detours
+  bool carriers_wait_for_stall = false;  // Controller::carriers_wait_for_stall
   std::vector<std::string> warnings;  // one line each, for the user (a skipped mesh shape)
 };
 

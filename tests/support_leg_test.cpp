@@ -1,0 +1,126 @@
+// A support leg that waits for a stall (Controller::carriers_wait_for_stall, controller.hpp): the
+// hand speed every agent reads is the moving average of the shared hand's motion, recomputed here
+// from the hand positions an episode hands its observer; the hip carriers join the reach in
+// exactly the cycle after one whose average, over a full window, was below kCarrierStallSpeed, and
+// never leave it; a high target is reached by the arm and the chest alone, a floor target only
+// once the leg has joined. On the point-target and trajectory presets the default gains then meet
+// issue 6's chatter bounds in every point-target episode, where the paper's law (every agent
+// pulls on the target from the start) does not.
+#include <jointly/core/controller.hpp>
+#include <jointly/fitness/fitness.hpp>
+
+#include "support/hrp2_episodes.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+
+namespace jointly {
+namespace {
+
+const double kEpisodePeriod = Controller{}.period;
+
+struct LegSample {
+  Vec3 hand = Vec3::Zero();
+  double hand_speed_average = 0;
+  int hand_speed_samples = 0;
+  bool carriers_reach = false;
+};
+
+Robot waiting_robot() {
+  Robot robot = testing::hrp2().robot;
+  robot.carriers_wait_for_stall = true;
+  return robot;
+}
+
+std::vector<LegSample> watch(const Vec3& target, Episode& episode) {
+  const auto& h = testing::hrp2();
+  const Robot robot = waiting_robot();
+  std::vector<LegSample> samples;
+  const auto observe = [&samples](const CycleState& s) {
+    const SharedState& shared = s.agents.shared;
+    samples.push_back({shared.hand, shared.hand_speed_average, shared.hand_speed_samples, shared.carriers_reach});
+  };
+  EpisodeOptions options;
+  const Controller c = stance_controller(robot, h.q0, robot.default_gains, {});
+  episode = run_episode(robot.model, c, h.q0, point_task(target), options, observe);
+  return samples;
+}
+
+// The average and the flag every cycle against the rule; returns the cycle the leg joined (or -1).
+int expect_rule_followed(const std::vector<LegSample>& samples) {
+  EXPECT_GE(samples.size(), 2u);
+  EXPECT_FALSE(samples[0].carriers_reach);
+  EXPECT_EQ(samples[0].hand_speed_samples, 0);
+  double average = 0;
+  int joined = -1;
+  for (std::size_t k = 1; k < samples.size(); ++k) {
+    const double speed = (samples[k].hand - samples[k - 1].hand).norm() / kEpisodePeriod;
+    average = k == 1 ? speed : average + (speed - average) / kApproachCycles;
+    EXPECT_EQ(samples[k].hand_speed_samples, static_cast<int>(k)) << "cycle " << k;
+    EXPECT_NEAR(samples[k].hand_speed_average, average, 1e-9 * std::max(1.0, average)) << "cycle " << k;
+    const LegSample& before = samples[k - 1];
+    const bool stalled = before.hand_speed_samples >= kApproachCycles && before.hand_speed_average < kCarrierStallSpeed;
+    EXPECT_EQ(samples[k].carriers_reach, before.carriers_reach || stalled) << "cycle " << k;
+    if (samples[k].carriers_reach && !before.carriers_reach) joined = static_cast<int>(k);
+  }
+  return joined;
+}
+
+TEST(SupportLeg, AHighTargetIsReachedWithoutTheLeg) {
+  Episode e;
+  const std::vector<LegSample> samples = watch(Vec3(0.3, -0.3, 0.8), e);
+  EXPECT_EQ(e.outcome, Outcome::reached);
+  EXPECT_EQ(expect_rule_followed(samples), -1);
+}
+
+TEST(SupportLeg, TheFloorTargetIsReachedOnceTheLegHasJoined) {
+  Episode e;
+  const std::vector<LegSample> samples = watch(Vec3(0.25, -0.15, 0.05), e);
+  EXPECT_EQ(e.outcome, Outcome::reached);
+  const int joined = expect_rule_followed(samples);
+  EXPECT_GT(joined, static_cast<int>(kApproachCycles));  // not vacuous: the hand did stall first
+  EXPECT_GT(e.min_support_margin, 0.0);
+}
+
+// Every episode of the point-target presets within issue 6's bounds (0.5 reversals per joint per
+// second, 3 on the worst joint) and reached with a waiting leg; with the paper's law some are not.
+TEST(SupportLeg, PointTargetPresetsMeetTheChatterBounds) {
+  const auto& h = testing::hrp2();
+  const Robot waiting = waiting_robot();
+  int beyond_with_the_papers_law = 0;
+  for (const char* name : {"hrp2_train.json", "hrp2_heldout.json"}) {
+    const Scenario scenario = load_scenario(std::string(JOINTLY_CONFIGS) + "/scenarios/" + name);
+    const Evaluator papers(h.robot, scenario, FitnessKind::chatter), waits(waiting, scenario, FitnessKind::chatter);
+    for (const EpisodeSpec& spec : waits.episodes()) {
+      const EpisodeResult r = waits.run(waiting.default_gains, spec);
+      const std::string what = std::string(name) + " towards " + std::to_string(spec.task.target().x()) + " " +
+                               std::to_string(spec.task.target().y()) + " " + std::to_string(spec.task.target().z());
+      EXPECT_EQ(r.outcome, Outcome::reached) << what;
+      EXPECT_LE(r.metrics.chatter, 0.5) << what;
+      EXPECT_LE(r.metrics.chatter_worst_joint, 3.0) << what;
+      const EpisodeResult p = papers.run(h.robot.default_gains, spec);
+      beyond_with_the_papers_law += p.metrics.chatter > 0.5 || p.metrics.chatter_worst_joint > 3.0;
+    }
+  }
+  EXPECT_GE(beyond_with_the_papers_law, 6);
+}
+
+// The trajectory presets: every path still followed to its end, with less chatter than the
+// paper's law.
+TEST(SupportLeg, TrajectoryPresetsAreFollowedWithLessChatter) {
+  const auto& h = testing::hrp2();
+  const Robot waiting = waiting_robot();
+  for (const char* name : {"hrp2_trajectory_train.json", "hrp2_trajectory_heldout.json"}) {
+    const Scenario scenario = load_scenario(std::string(JOINTLY_CONFIGS) + "/scenarios/" + name);
+    const Evaluation papers = Evaluator(h.robot, scenario, FitnessKind::chatter).evaluate(h.robot.default_gains);
+    const Evaluation waits = Evaluator(waiting, scenario, FitnessKind::chatter).evaluate(waiting.default_gains);
+    EXPECT_EQ(waits.reached, papers.reached) << name;
+    EXPECT_LT(waits.mean.chatter, 0.5 * papers.mean.chatter) << name;
+    EXPECT_LT(waits.largest.chatter_worst_joint, papers.largest.chatter_worst_joint) << name;
+  }
+}
+
+}  // namespace
+}  // namespace jointly
