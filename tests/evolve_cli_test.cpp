@@ -148,6 +148,21 @@ TEST_F(Evolve, ConfigErrorsNameTheirKey) {
   rejected(R"({)" + scenario + R"(, "fitness": "time", "chatter_bounds": {"worst_joint": "low"}})",
            {"chatter_bounds.worst_joint"});
   rejected(R"({)" + scenario + R"(, "fitness": "time", "chatter_bounds": {"worst": 3}})", {"chatter_bounds", "worst", "unknown key"});
+  rejected(R"({)" + scenario + R"(, "fitness": "time", "support_leg": "sometimes"})", {"support_leg", "sometimes"});
+}
+
+TEST_F(Evolve, TheSupportLegKeyReachesTheEpisodes) {
+  // The floor target needs the support leg: waiting for the stall first makes the motion longer
+  // (measured 426 against 1386 cycles with the default gains).
+  auto time_with = [&](const std::string& leg) {
+    const std::string config = file(leg + ".json", R"({
+      "robot": "hrp2", "scenario": {"targets": [[0.25, -0.15, 0.05]]}, "fitness": "time",
+      "population": 2, "generations": 0, "support_leg": ")" + leg + R"("})");
+    const auto alpha = nlohmann::json::parse(evolve(config, leg));
+    EXPECT_EQ(alpha["fitness"]["reached"], 1) << leg;
+    return alpha["fitness"]["value"].get<double>();
+  };
+  EXPECT_GT(time_with("on-stall"), 2 * time_with("always"));
 }
 
 }  // namespace

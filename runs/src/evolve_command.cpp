@@ -41,7 +41,7 @@ void run(EvolveCommand cmd) {
   if (cmd.pause_after > 0 && c.optimizer != "ga") throw InputError("--pause-after: only the GA can be paused and resumed");
   if (cmd.islands && !IslandNetwork::compiled_in())
     throw InputError("--islands: this jointly was built without MPI (scripts/setup installs libopenmpi-dev; rebuild)");
-  const Robot robot = load_robot(c.robot, c.profile.empty() ? std::nullopt : std::optional(c.profile));
+  const Robot robot = load_robot(c);
   std::optional<IslandNetwork> network;
   if (cmd.islands) network.emplace();
   Evolution evolution(robot, c, network ? &*network : nullptr);

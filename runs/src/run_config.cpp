@@ -110,12 +110,18 @@ void choose_nsga2(const Json& json, const std::string& where, RunConfig& c) {
   }
 }
 
+bool support_leg_waits(const Json& value, const std::string& where) {
+  const std::string mode = text(value, where);
+  if (mode != "always" && mode != "on-stall") throw InputError(where + ": '" + mode + "' is neither \"always\" nor \"on-stall\"");
+  return mode == "on-stall";
+}
+
 }  // namespace
 
 RunConfig parse_run_config(const Json& json, const std::string& where, const std::string& dir) {
   require_object(json, where, {"robot", "profile", "scenario", "fitness", "optimizer", "population", "generations",
                                "gene_bounds", "seed", "threads", "output", "checkpoint_every", "heldout_every",
-                               "migration", "chatter_bounds"});
+                               "migration", "chatter_bounds", "support_leg"});
   RunConfig c;
   c.source = json;
   if (json.contains("robot")) c.robot = robot_relative_to(dir, text(json["robot"], key_path(where, "robot")));
@@ -142,6 +148,7 @@ RunConfig parse_run_config(const Json& json, const std::string& where, const std
   read_integer(json, "generations", where, 0, kMaxGenerations, c.ga.generations);
   if (json.contains("chatter_bounds")) read_chatter_bounds(json["chatter_bounds"], key_path(where, "chatter_bounds"), c.chatter_bounds);
   if (json.contains("migration")) read_migration(json["migration"], key_path(where, "migration"), c.migration);
+  if (json.contains("support_leg")) c.carriers_wait_for_stall = support_leg_waits(json["support_leg"], key_path(where, "support_leg"));
   if (c.migration.count > c.ga.population)
     throw InputError(key_path(where, "migration.count") + ": " + std::to_string(c.migration.count) +
                      " migrants from a population of " + std::to_string(c.ga.population));
@@ -193,6 +200,12 @@ std::unique_ptr<Island> make_island(const RunConfig& c, Problem problem, const G
 
 RunConfig read_run_config(const std::string& path) {
   return parse_run_config(read_json_file(path), path, std::filesystem::path(path).parent_path().string());
+}
+
+Robot load_robot(const RunConfig& c) {
+  Robot robot = load_robot(c.robot, c.profile.empty() ? std::nullopt : std::optional(c.profile));
+  robot.carriers_wait_for_stall = c.carriers_wait_for_stall;
+  return robot;
 }
 
 }  // namespace jointly

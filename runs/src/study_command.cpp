@@ -450,7 +450,7 @@ void run(StudyCommand cmd) {
     if (study.threads) r.config.threads = *study.threads;
   }
   const RunConfig& first = study.runs.front().config;
-  const Robot robot = load_robot(first.robot, first.profile.empty() ? std::nullopt : std::optional(first.profile));
+  const Robot robot = load_robot(first);
   // Every run to make is built (its episodes, its judge) before anything is written.
   std::vector<std::pair<const StudyRun*, std::unique_ptr<Evolution>>> pending;
   for (const StudyRun& r : study.runs)

@@ -35,6 +35,10 @@
 //                      "worst_joint": 3}          beyond either scores between the reached ones
 //                                                 within them and the misses (fitness.hpp); each
 //                                                 optional, none by default
+//   "support_leg": "always" | "on-stall"          whether the support leg pulls on the target from
+//                                                 the start (the paper, the default) or keeps the
+//                                                 balance only until the hand stalls
+//                                                 (Controller::carriers_wait_for_stall)
 // }
 //
 // Ranges (integers are read at full width, never narrowed):
@@ -90,10 +94,13 @@ struct RunConfig {
   MigrationSettings migration;
   int heldout_every = 5;
   ChatterBounds chatter_bounds;  // none unless the config sets them
+  bool carriers_wait_for_stall = false;  // "support_leg": "on-stall"
   Json source;  // the config as read (scenario inlined), kept in alpha.json
 };
 
 RunConfig read_run_config(const std::string& path);
+// The config's robot ("robot", "profile") with its support leg as "support_leg" says.
+Robot load_robot(const RunConfig& c);
 // An "optimizer" object (the schema above) into `c`: optimizer, ga, nlopt, pagmo, polish and
 // polish_evaluations; `where` names the object in messages.
 void read_optimizer(const Json& optimizer, const std::string& where, RunConfig& c);
