@@ -31,14 +31,15 @@ struct ZoneSample {
   bool slowed_by_clearance = false;
 };
 
-std::vector<ZoneSample> watch(const Vec3& target, const std::vector<std::string>& failed, Episode& episode) {
+std::vector<ZoneSample> watch(const Vec3& target, const std::vector<std::string>& failed, Episode& episode,
+                              const testing::Hrp2Stance& hrp2 = testing::hrp2()) {
   std::vector<ZoneSample> samples;
   const auto observe = [&samples](const CycleState& s) {
     const SharedState& shared = s.agents.shared;
     samples.push_back({shared.target, shared.target_distance, shared.approach_speed, shared.balance_zone,
                        shared.approach_samples, s.clearance.priority > 0});
   };
-  episode = testing::hrp2().reach(point_task(target), joint_indices(testing::hrp2().robot, failed, "test"), observe);
+  episode = hrp2.reach(point_task(target), joint_indices(hrp2.robot, failed, "test"), observe);
   return samples;
 }
 
@@ -71,8 +72,10 @@ void expect_rule_followed(const std::vector<ZoneSample>& samples, double period)
 }
 
 TEST(BalanceZone, StaysWholeWhileTheHandClosesOnItsTarget) {
+  // The paper's support leg: with the profile's, the arm and the chest alone crawl to the floor
+  // target's stall, and the zone narrows as the leg joins.
   Episode e;
-  const std::vector<ZoneSample> samples = watch(Vec3(0.25, -0.15, 0.05), {}, e);
+  const std::vector<ZoneSample> samples = watch(Vec3(0.25, -0.15, 0.05), {}, e, testing::hrp2_paper_leg());
   EXPECT_EQ(e.outcome, Outcome::reached);
   expect_rule_followed(samples, kEpisodePeriod);
   for (const ZoneSample& s : samples) ASSERT_EQ(s.balance_zone, 1.0);

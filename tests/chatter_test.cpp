@@ -60,11 +60,10 @@ TEST(Chatter, ALockedShoulderNoLongerMakesTheBodyOscillate) {
 }
 
 TEST(Chatter, DefaultGainsOnThePresetScenarios) {
-  // Not yet the goal (chatter <= 0.5 and <= 3 on the worst joint in every episode): the
-  // episodes that miss it are short ones (0.1 to 0.5 s), where one smooth turn of a joint reads as
-  // 2 to 20 per second. Measured when the damping came in: at most 0.37 and 3.5 on the episodes
-  // longer than 1 s, 3.7 and 20 on any (9 of the 26 episodes meet both bounds); these bounds keep
-  // it from creeping back.
+  // Measured when the damping came in, with the paper's support leg: at most 0.37 and 3.5 on the
+  // episodes longer than 1 s, 3.7 and 20 on any (9 of the 26 episodes met the bounds);
+  // these bounds keep it from creeping back. With the profile's waiting leg every episode of the
+  // first two meets the bounds (support_leg_test.cpp).
   const auto& h = testing::hrp2();
   for (const char* name : {"hrp2_train.json", "hrp2_heldout.json", "hrp2_smoke.json"}) {
     const Evaluator evaluator(h.robot, load_scenario(std::string(JOINTLY_CONFIGS) + "/scenarios/" + name), FitnessKind::chatter);

@@ -152,17 +152,18 @@ TEST_F(Evolve, ConfigErrorsNameTheirKey) {
 }
 
 TEST_F(Evolve, TheSupportLegKeyReachesTheEpisodes) {
-  // The floor target needs the support leg: waiting for the stall first makes the motion longer
-  // (measured 426 against 1386 cycles with the default gains).
-  auto time_with = [&](const std::string& leg) {
+  // Towards (0.3, -0.3, 0.8) the paper's support leg leans the body towards the hand and back: with
+  // the default gains 9 joints turn once in 0.32 s (0.95 reversals per joint and second), where the
+  // waiting leg leaves the reach to the arm and the chest (0.23).
+  auto chatter_with = [&](const std::string& leg) {
     const std::string config = file(leg + ".json", R"({
-      "robot": "hrp2", "scenario": {"targets": [[0.25, -0.15, 0.05]]}, "fitness": "time",
+      "robot": "hrp2", "scenario": {"targets": [[0.3, -0.3, 0.8]]}, "fitness": "chatter",
       "population": 2, "generations": 0, "support_leg": ")" + leg + R"("})");
     const auto alpha = nlohmann::json::parse(evolve(config, leg));
     EXPECT_EQ(alpha["fitness"]["reached"], 1) << leg;
     return alpha["fitness"]["value"].get<double>();
   };
-  EXPECT_GT(time_with("on-stall"), 2 * time_with("always"));
+  EXPECT_LT(chatter_with("on-stall"), 0.5 * chatter_with("always"));
 }
 
 }  // namespace

@@ -15,7 +15,9 @@ namespace {
 // The GA settings these tests start from, on the floor and chest-height targets.
 struct SmallProblem : testing::Hrp2GainProblem {
   SmallProblem()
-      : Hrp2GainProblem(testing::few_targets("test", {{0.25, -0.15, 0.05}, {0.3, -0.3, 0.8}}), FitnessKind::energy) {
+      // The paper's support leg: with the profile's waiting one the default gains already spend
+      // 105 J here, against 130 J, and five generations of eight find no 10 % below that.
+      : Hrp2GainProblem(testing::few_targets("test", {{0.25, -0.15, 0.05}, {0.3, -0.3, 0.8}}), FitnessKind::energy, false) {
     settings.population = 8;
     settings.generations = 5;
   }

@@ -55,6 +55,7 @@ void expect_locked_and_valid(const Episode& e, const std::vector<int>& failed) {
 // held leg's hip (HRP-2 is rooted at the right sole, so the right leg carries the left hip) or a
 // joint of the held left leg; the others from the chest and the right arm.
 TEST(HoldFailures, LockedJointsNeverMoveWhateverTheyCarry) {
+  // The paper's support leg, which pulls from the start: the legs move and veto in most trials.
   const Model& model = hrp2().robot.model;
   std::vector<int> legs, others;
   for (int i = 0; i < model.size(); ++i) {
@@ -77,7 +78,7 @@ TEST(HoldFailures, LockedJointsNeverMoveWhateverTheyCarry) {
         failed.push_back(j);
     const Vec3 target(x(rng), y(rng), z(rng));
     SCOPED_TRACE("trial " + std::to_string(trial) + ": " + names(failed));
-    const Episode e = hrp2().reach(target, failed);
+    const Episode e = testing::hrp2_paper_leg().reach(target, failed);
     expect_locked_and_valid(e, failed);
     // Not vacuous: the other leg joints did move, and the leg did veto.
     double leg_motion = 0;

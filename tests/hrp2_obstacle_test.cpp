@@ -60,8 +60,10 @@ class Hrp2Obstacles : public ::testing::Test {
     double max_slip = 0;
   };
 
-  Run run(const Task& task, bool avoid) const {
+  // paper_leg: the paper's support leg, which pulls from the start, instead of the profile's.
+  Run run(const Task& task, bool avoid, bool paper_leg = false) const {
     Controller c = stance_controller(stance.robot, stance.q0, stance.robot.default_gains);
+    if (paper_leg) c.carriers_wait_for_stall = false;
     c.clearance.avoid = avoid;
     c.clearance.self_collision = true;
     Run r;
@@ -114,11 +116,12 @@ TEST_F(Hrp2Obstacles, SelfCollisionTargetsAcrossTheBodyToTheLeftHipAndBehindTheB
 }
 
 TEST_F(Hrp2Obstacles, FarObstaclesChangeNothingBitForBit) {
-  // Beyond the influence distance the clearance objective has no part: the same episode.
+  // Beyond the influence distance the clearance objective has no part: the same episode. With the
+  // paper's support leg: the profile's waiting one pulls from the start in any task with obstacles.
   Task task = point_task({0.25, -0.15, 0.05});
-  const Run plain = run(task, true);
+  const Run plain = run(task, true, true);
   task.obstacles = {sphere({2, 2, 2}, 0.1), half_space({0, 0, 3}, {0, 0, -1})};
-  const Run far = run(task, true);
+  const Run far = run(task, true, true);
   EXPECT_EQ(plain.episode.cycles, far.episode.cycles);
   EXPECT_EQ(plain.episode.final_distance, far.episode.final_distance);
   EXPECT_GT(far.episode.min_clearance_obstacles, 1.0);

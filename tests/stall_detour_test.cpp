@@ -22,8 +22,10 @@ namespace {
 
 const std::vector<Vec3>& profile_detours() { return testing::hrp2().robot.stall_detours; }
 
+// The trials below stalled under the paper's support leg; with the profile's waiting one the two
+// that need a detour are reached without, and the crawling one runs to the cycle limit.
 Episode detour_episode(const Vec3& target, const std::vector<std::string>& failed, bool with_detours) {
-  const testing::Hrp2Stance& hrp2 = testing::hrp2();
+  const testing::Hrp2Stance& hrp2 = testing::hrp2_paper_leg();
   Controller c = stance_controller(hrp2.robot, hrp2.q0, hrp2.robot.default_gains, joint_indices(hrp2.robot, failed, "test"));
   if (!with_detours) c.stall_detours.clear();
   EpisodeOptions options;
@@ -109,7 +111,7 @@ TEST(StallDetour, StalledTrialsAreReachedThroughDetours) {
       {{0.3162262274, -0.1764557753, 0.2573570892}, {"RLEG_JOINT2", "RARM_JOINT4"}},
       {{0.2923123049, -0.1627051161, 0.3183815703}, {"RLEG_JOINT2", "LARM_JOINT3", "LARM_JOINT6"}},
   };
-  const testing::Hrp2Stance& hrp2 = testing::hrp2();
+  const testing::Hrp2Stance& hrp2 = testing::hrp2_paper_leg();
   for (const Trial& t : trials) {
     const std::string what = std::to_string(t.failed.size()) + " locked";
     const Episode without = detour_episode(t.target, t.failed, false);

@@ -1,8 +1,10 @@
-// A support leg that waits for a stall (Controller::carriers_wait_for_stall, controller.hpp): the
+// A support leg that waits for a stall (Controller::carriers_wait_for_stall, controller.hpp; the
+// built-in HRP-2 profile's "support_leg": "on-stall"): the
 // hand speed every agent reads is the moving average of the shared hand's motion, recomputed here
 // from the hand positions an episode hands its observer; the hip carriers join the reach in
-// exactly the cycle after one whose average, over a full window, was below kCarrierStallSpeed, and
-// never leave it; a high target is reached by the arm and the chest alone, a floor target only
+// exactly the cycle after one whose average, over a full window, was below kCarrierStallSpeed, or
+// whose approach crawled as the balance zone judges it (its test recomputes that speed), and never
+// leave it; a high target is reached by the arm and the chest alone, a floor target only
 // once the leg has joined. On the point-target and trajectory presets the default gains then meet
 // issue 6's chatter bounds in every point-target episode, where the paper's law (every agent
 // pulls on the target from the start) does not.
@@ -25,22 +27,26 @@ struct LegSample {
   Vec3 hand = Vec3::Zero();
   double hand_speed_average = 0;
   int hand_speed_samples = 0;
+  double target_distance = 0, approach_speed = 0;  // the balance zone's crawl (balance_zone_test.cpp)
+  int approach_samples = 0;
   bool carriers_reach = false;
 };
 
-Robot waiting_robot() {
+// HRP-2 with its support leg waiting for a stall (its profile's choice) or pulling from the start.
+Robot hrp2_whose_leg(bool waits) {
   Robot robot = testing::hrp2().robot;
-  robot.carriers_wait_for_stall = true;
+  robot.carriers_wait_for_stall = waits;
   return robot;
 }
 
 std::vector<LegSample> watch(const Vec3& target, Episode& episode) {
   const auto& h = testing::hrp2();
-  const Robot robot = waiting_robot();
+  const Robot robot = hrp2_whose_leg(true);
   std::vector<LegSample> samples;
   const auto observe = [&samples](const CycleState& s) {
     const SharedState& shared = s.agents.shared;
-    samples.push_back({shared.hand, shared.hand_speed_average, shared.hand_speed_samples, shared.carriers_reach});
+    samples.push_back({shared.hand, shared.hand_speed_average, shared.hand_speed_samples, shared.target_distance,
+                       shared.approach_speed, shared.approach_samples, shared.carriers_reach});
   };
   EpisodeOptions options;
   const Controller c = stance_controller(robot, h.q0, robot.default_gains, {});
@@ -61,12 +67,17 @@ int expect_rule_followed(const std::vector<LegSample>& samples) {
     EXPECT_EQ(samples[k].hand_speed_samples, static_cast<int>(k)) << "cycle " << k;
     EXPECT_NEAR(samples[k].hand_speed_average, average, 1e-9 * std::max(1.0, average)) << "cycle " << k;
     const LegSample& before = samples[k - 1];
-    const bool stalled = before.hand_speed_samples >= kApproachCycles && before.hand_speed_average < kCarrierStallSpeed;
+    const bool slow_hand = before.hand_speed_samples >= kApproachCycles && before.hand_speed_average < kCarrierStallSpeed;
+    const bool crawls = before.approach_samples >= kApproachCycles &&
+                        before.approach_speed < std::max(kStallSpeed, before.target_distance / kArrivalHorizon);
+    const bool stalled = slow_hand || crawls;
     EXPECT_EQ(samples[k].carriers_reach, before.carriers_reach || stalled) << "cycle " << k;
     if (samples[k].carriers_reach && !before.carriers_reach) joined = static_cast<int>(k);
   }
   return joined;
 }
+
+TEST(SupportLeg, TheBuiltInHrp2WaitsForAStall) { EXPECT_TRUE(testing::hrp2().robot.carriers_wait_for_stall); }
 
 TEST(SupportLeg, AHighTargetIsReachedWithoutTheLeg) {
   Episode e;
@@ -87,12 +98,11 @@ TEST(SupportLeg, TheFloorTargetIsReachedOnceTheLegHasJoined) {
 // Every episode of the point-target presets within issue 6's bounds (0.5 reversals per joint per
 // second, 3 on the worst joint) and reached with a waiting leg; with the paper's law some are not.
 TEST(SupportLeg, PointTargetPresetsMeetTheChatterBounds) {
-  const auto& h = testing::hrp2();
-  const Robot waiting = waiting_robot();
+  const Robot waiting = hrp2_whose_leg(true), always = hrp2_whose_leg(false);
   int beyond_with_the_papers_law = 0;
   for (const char* name : {"hrp2_train.json", "hrp2_heldout.json"}) {
     const Scenario scenario = load_scenario(std::string(JOINTLY_CONFIGS) + "/scenarios/" + name);
-    const Evaluator papers(h.robot, scenario, FitnessKind::chatter), waits(waiting, scenario, FitnessKind::chatter);
+    const Evaluator papers(always, scenario, FitnessKind::chatter), waits(waiting, scenario, FitnessKind::chatter);
     for (const EpisodeSpec& spec : waits.episodes()) {
       const EpisodeResult r = waits.run(waiting.default_gains, spec);
       const std::string what = std::string(name) + " towards " + std::to_string(spec.task.target().x()) + " " +
@@ -100,7 +110,7 @@ TEST(SupportLeg, PointTargetPresetsMeetTheChatterBounds) {
       EXPECT_EQ(r.outcome, Outcome::reached) << what;
       EXPECT_LE(r.metrics.chatter, 0.5) << what;
       EXPECT_LE(r.metrics.chatter_worst_joint, 3.0) << what;
-      const EpisodeResult p = papers.run(h.robot.default_gains, spec);
+      const EpisodeResult p = papers.run(always.default_gains, spec);
       beyond_with_the_papers_law += p.metrics.chatter > 0.5 || p.metrics.chatter_worst_joint > 3.0;
     }
   }
@@ -110,11 +120,10 @@ TEST(SupportLeg, PointTargetPresetsMeetTheChatterBounds) {
 // The trajectory presets: every path still followed to its end, with less chatter than the
 // paper's law.
 TEST(SupportLeg, TrajectoryPresetsAreFollowedWithLessChatter) {
-  const auto& h = testing::hrp2();
-  const Robot waiting = waiting_robot();
+  const Robot waiting = hrp2_whose_leg(true), always = hrp2_whose_leg(false);
   for (const char* name : {"hrp2_trajectory_train.json", "hrp2_trajectory_heldout.json"}) {
     const Scenario scenario = load_scenario(std::string(JOINTLY_CONFIGS) + "/scenarios/" + name);
-    const Evaluation papers = Evaluator(h.robot, scenario, FitnessKind::chatter).evaluate(h.robot.default_gains);
+    const Evaluation papers = Evaluator(always, scenario, FitnessKind::chatter).evaluate(always.default_gains);
     const Evaluation waits = Evaluator(waiting, scenario, FitnessKind::chatter).evaluate(waiting.default_gains);
     EXPECT_EQ(waits.reached, papers.reached) << name;
     EXPECT_LT(waits.mean.chatter, 0.5 * papers.mean.chatter) << name;

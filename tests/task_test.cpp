@@ -176,7 +176,8 @@ TEST(TaskEpisode, TheStallDetectorWatchesTheDistanceStillToGoNotTheActiveWaypoin
   EpisodeOptions options;
   options.record = true;
   options.stall_cycles = 10;
-  const Episode e = hrp2().run(task, options);
+  // The paper's support leg: the profile's waits for a stall longer than these 10-cycle windows.
+  const Episode e = testing::hrp2_paper_leg().run(task, options);
   ASSERT_EQ(e.outcome, Outcome::reached) << outcome_name(e.outcome) << " after " << e.cycles << " cycles";
   bool active_distance_would_stall = false;
   for (std::size_t k = 20; k < e.trace.size(); k += 10)

@@ -68,21 +68,30 @@ double target_share(const SupportGeometry& g, double zone) {
 // approach speed) is stalled too: such hands ran to the cycle limit 1.5-2 cm short, with the COM
 // still centimetres inside the edge. The average is judged once it holds a full window: a hand
 // starting from rest is no crawl.
+// Whether the hand closes on its target too slowly: its approach speed, averaged over a full
+// window (a hand starting from rest is no crawl), below kStallSpeed or its distance over
+// kArrivalHorizon.
+bool hand_crawls(const SharedState& shared) {
+  const double slow = std::max(kStallSpeed, shared.target_distance / kArrivalHorizon);
+  return shared.approach_speed < slow && shared.approach_samples >= kApproachCycles;
+}
+
 void narrow_balance_zone(const CycleState& state, SharedState& shared) {
   const bool paced = state.speed.active || state.clearance.priority > 0;
-  const double slow = std::max(kStallSpeed, shared.target_distance / kArrivalHorizon);
-  if (shared.approach_speed < slow && shared.approach_samples >= kApproachCycles && !paced)
+  if (hand_crawls(shared) && !paced)
     shared.balance_zone = std::max(kNarrowestBalanceZone, shared.balance_zone * kZoneNarrowing);
 }
 
 // Whether the hip carriers pull on the target yet (controller.hpp): from the start unless they
-// wait for a stall, or where the hand is paced by its speed law or steered round obstacles, else once the hand's speed has averaged
-// below kCarrierStallSpeed over a full window. The flag never drops within an episode, so that
-// the carriers cannot cycle with the stall they answer.
+// wait for a stall, or where the hand is paced by its speed law or steered round obstacles; else
+// once the hand's speed has averaged below kCarrierStallSpeed over a full window, or it crawls as
+// the balance zone judges it (without it the floor target's hand crawled into a stall detour
+// before the leg joined: 1386 cycles, against 446). The flag never drops within an episode, so
+// that the carriers cannot cycle with the stall they answer.
 void let_carriers_reach(const Controller& controller, const CycleState& state, SharedState& shared) {
   const bool from_start = !controller.carriers_wait_for_stall || state.speed.active || !state.clearance.obstacles.empty();
   const bool stalled = shared.hand_speed_samples >= kApproachCycles && shared.hand_speed_average < kCarrierStallSpeed;
-  if (from_start || stalled) shared.carriers_reach = true;
+  if (from_start || stalled || hand_crawls(shared)) shared.carriers_reach = true;
 }
 
 // Whether agent i follows the objectives: neither locked nor in a held leg.

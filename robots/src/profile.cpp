@@ -236,7 +236,7 @@ ProfileSource profile_source(const std::string& robot, const std::optional<std::
   }
   require_object(p.json, p.where,
                  {"name", "urdf", "hand", "soles", "world_posture", "start_posture", "postures", "default_gains", "collision",
-                  "stall_detours", "max_acceleration"});
+                  "stall_detours", "max_acceleration", "support_leg"});
   return p;
 }
 
@@ -273,7 +273,14 @@ Robot load_robot(const std::string& robot_name, const std::optional<std::string>
   read_collision(p, *urdf, source, robot);
   read_stall_detours(p, robot);
   read_max_acceleration(p, robot);
+  if (p.json.contains("support_leg")) robot.carriers_wait_for_stall = support_leg_waits(p.json["support_leg"], key_path(p.where, "support_leg"));
   return robot;
+}
+
+bool support_leg_waits(const Json& value, const std::string& where) {
+  const std::string mode = text(value, where);
+  if (mode != "always" && mode != "on-stall") throw InputError(where + ": '" + mode + "' is neither \"always\" nor \"on-stall\"");
+  return mode == "on-stall";
 }
 
 const Eigen::VectorXd& posture(const Robot& robot, const std::string& name, const std::string& where) {

@@ -13,7 +13,7 @@ namespace jointly {
 struct RobotOptions {
   std::string robot;  // empty: the profile's "urdf", else hrp2
   std::string profile;
-  std::string support_leg = "always";  // or "on-stall": Controller::carriers_wait_for_stall
+  std::string support_leg;  // "always" or "on-stall" (Controller::carriers_wait_for_stall); empty: the profile's
 };
 
 void add_robot_options(CLI::App& command, RobotOptions& options);

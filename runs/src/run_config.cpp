@@ -110,12 +110,6 @@ void choose_nsga2(const Json& json, const std::string& where, RunConfig& c) {
   }
 }
 
-bool support_leg_waits(const Json& value, const std::string& where) {
-  const std::string mode = text(value, where);
-  if (mode != "always" && mode != "on-stall") throw InputError(where + ": '" + mode + "' is neither \"always\" nor \"on-stall\"");
-  return mode == "on-stall";
-}
-
 }  // namespace
 
 RunConfig parse_run_config(const Json& json, const std::string& where, const std::string& dir) {
@@ -204,7 +198,7 @@ RunConfig read_run_config(const std::string& path) {
 
 Robot load_robot(const RunConfig& c) {
   Robot robot = load_robot(c.robot, c.profile.empty() ? std::nullopt : std::optional(c.profile));
-  robot.carriers_wait_for_stall = c.carriers_wait_for_stall;
+  if (c.carriers_wait_for_stall) robot.carriers_wait_for_stall = *c.carriers_wait_for_stall;
   return robot;
 }
 

@@ -111,7 +111,8 @@ double best_of_islands(int every) {
   RunConfig c = read_run_config(std::string(JOINTLY_CONFIGS) + "/smoke.json");
   c.seed = 1;
   c.migration = {every, 2, Topology::ring};
-  const Robot robot = load_robot("hrp2");
+  Robot robot = load_robot("hrp2");
+  robot.carriers_wait_for_stall = false;  // the paper's support leg, under which the figures below were measured
   GainProblem problem(Evaluator(robot, c.scenario, c.fitness), c.gene_min, c.gene_max);
   const Genes start = problem.genes(robot.default_gains);
   std::unique_ptr<Island> island = make_island(c, std::move(problem), start, network());

@@ -41,4 +41,16 @@ inline const Hrp2Stance& hrp2() {
   return stance;
 }
 
+// The same HRP-2 with the paper's support leg, which pulls on the target from the start
+// (Controller::carriers_wait_for_stall false): for the tests whose episodes were chosen under
+// that law because they stall, take detours or need the leg's veto.
+inline const Hrp2Stance& hrp2_paper_leg() {
+  static const Hrp2Stance stance = [] {
+    Hrp2Stance s;
+    s.robot.carriers_wait_for_stall = false;
+    return s;
+  }();
+  return stance;
+}
+
 }  // namespace jointly::testing

@@ -19,11 +19,18 @@ inline Scenario few_targets(std::string name, std::vector<Vec3> targets, int max
 
 // Holds the robot the problem refers to, so build it once and keep it.
 struct Hrp2GainProblem {
-  Hrp2GainProblem(const Scenario& scenario, FitnessKind kind)
-      : problem(Evaluator(robot, scenario, kind)), default_genes(problem.genes(robot.default_gains)) {}
+  // support_leg_waits: the built-in profile's support leg (true), or the paper's (false).
+  Hrp2GainProblem(const Scenario& scenario, FitnessKind kind, bool support_leg_waits = true)
+      : robot(hrp2_robot(support_leg_waits)), problem(Evaluator(robot, scenario, kind)), default_genes(problem.genes(robot.default_gains)) {}
   Hrp2GainProblem(const Hrp2GainProblem&) = delete;
 
-  Robot robot = load_robot("hrp2");
+  static Robot hrp2_robot(bool support_leg_waits) {
+    Robot r = load_robot("hrp2");
+    r.carriers_wait_for_stall = support_leg_waits;
+    return r;
+  }
+
+  Robot robot;
   GainProblem problem;
   Genes default_genes;  // the profile's default gains
 };

@@ -79,13 +79,16 @@ inline constexpr double kZoneNarrowing = 0.95;
 // speed limits came to shrink near the edge (step() below). At 0.05 a trial still fell.
 inline constexpr double kNarrowestBalanceZone = 0.1;
 
-// With Controller::carriers_wait_for_stall, the hip carriers (Holds::carries_hips: the support
-// leg) follow only eq. 4's balance part until the hand stalls: its speed, averaged over a full window of kApproachCycles cycles, below
-// kCarrierStallSpeed (SharedState::carriers_reach, which stays set for the episode). Under hand
-// speed control, and round a task's obstacles, they pull on the target from the start. Leaning
-// the body towards the hand, and back once the COM came nearer the edge than the centre, was most
-// of what the default gains' joints reversed (README, "Smooth motion"); the arm and the chest
-// reach most targets alone, and the support leg joins the ones they cannot.
+// With Controller::carriers_wait_for_stall (the built-in HRP-2 profile's "support_leg":
+// "on-stall"), the hip carriers (Holds::carries_hips: the support leg) follow only eq. 4's balance
+// part until the hand stalls: its speed, averaged over a full window of kApproachCycles cycles,
+// below kCarrierStallSpeed, or its approach as slow as narrows the balance zone. From then on
+// (SharedState::carriers_reach, set for the rest of the episode) they pull on the target too.
+// Under hand speed control, and in a task with obstacles, they pull from the start: waiting, a
+// hand under a table top stalled 24 cm short. Leaning the body towards the hand, and back once the
+// COM came nearer the edge than the centre, was most of what the default gains' joints reversed
+// (README, "Smooth motion"); the arm and the chest reach most targets alone, and the support leg
+// joins for the ones they cannot.
 inline constexpr double kCarrierStallSpeed = 0.02;  // m/s
 
 // Eq. 4 for every agent that is neither locked nor in a held leg, multiplied by the agent's speed

@@ -27,6 +27,9 @@
 //   "max_acceleration": rad/s^2 (m/s^2 for a prismatic joint), for every joint: how fast an agent
 //            may speed its joint up (JointModel::max_acceleration, controller.hpp); URDF has no
 //            such limit, so without the key the joints speed up at once
+//   "support_leg": "always" | "on-stall": whether the support leg (the joints that carry a held
+//            leg's hip) pulls on the target from the start, as in the paper, or keeps the balance
+//            only until the hand stalls (Controller::carriers_wait_for_stall); "always" by default
 // Without a profile, or without soles, the URDF root link is the world frame, the hand (unless
 // named) is the end of the longest chain, and there is no balance objective: a fixed-base arm.
 //
@@ -77,6 +80,10 @@ constexpr double kMinAcceleration = 1e-6, kMaxAcceleration = 1e6;
 // profile's "urdf" (relative to the profile), else the built-in HRP-2. The profile, when given, is
 // a file; without one, "hrp2" comes with its built-in profile.
 Robot load_robot(const std::string& robot, const std::optional<std::string>& profile_path = std::nullopt);
+
+// "always" or "on-stall" (a profile's, a run config's "support_leg"): whether the support leg
+// waits for a stall; anything else is an InputError naming `where`.
+bool support_leg_waits(const Json& value, const std::string& where);
 
 const Eigen::VectorXd& posture(const Robot& robot, const std::string& name, const std::string& where = "posture");
 

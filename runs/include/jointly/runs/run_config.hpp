@@ -36,9 +36,10 @@
 //                                                 within them and the misses (fitness.hpp); each
 //                                                 optional, none by default
 //   "support_leg": "always" | "on-stall"          whether the support leg pulls on the target from
-//                                                 the start (the paper, the default) or keeps the
-//                                                 balance only until the hand stalls
-//                                                 (Controller::carriers_wait_for_stall)
+//                                                 the start (the paper) or keeps the balance only
+//                                                 until the hand stalls
+//                                                 (Controller::carriers_wait_for_stall); default:
+//                                                 the robot profile's
 // }
 //
 // Ranges (integers are read at full width, never narrowed):
@@ -61,6 +62,7 @@
 #include <cstdint>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <string>
 
 namespace jointly {
@@ -94,12 +96,12 @@ struct RunConfig {
   MigrationSettings migration;
   int heldout_every = 5;
   ChatterBounds chatter_bounds;  // none unless the config sets them
-  bool carriers_wait_for_stall = false;  // "support_leg": "on-stall"
+  std::optional<bool> carriers_wait_for_stall;  // "support_leg"; none: the robot profile's
   Json source;  // the config as read (scenario inlined), kept in alpha.json
 };
 
 RunConfig read_run_config(const std::string& path);
-// The config's robot ("robot", "profile") with its support leg as "support_leg" says.
+// The config's robot ("robot", "profile"), its support leg as "support_leg" says if it does.
 Robot load_robot(const RunConfig& c);
 // An "optimizer" object (the schema above) into `c`: optimizer, ga, nlopt, pagmo, polish and
 // polish_evaluations; `where` names the object in messages.
