@@ -10,6 +10,9 @@ namespace {
 // minimum, and the agent has nothing left to do.
 constexpr double kZeroDistance = 1e-12;
 
+// A moving average over about kApproachCycles samples, the first sample taken as it is.
+double averaged(double average, double sample, bool first) { return first ? sample : average + (sample - average) / kApproachCycles; }
+
 // The approach speed's moving average (SharedState), before the shared state takes this cycle's
 // target and distance; on a first cycle the memory starts afresh.
 void track_approach(const Vec3& target, double target_distance, double period, AgentData& agents) {
@@ -26,15 +29,14 @@ void track_approach(const Vec3& target, double target_distance, double period, A
   if (target != s.target) return;  // a waypoint passed: its distance says nothing of progress
   ++s.approach_samples;
   const double speed = (s.target_distance - target_distance) / period;
-  s.approach_speed = std::isinf(s.approach_speed) ? speed : s.approach_speed + (speed - s.approach_speed) / kApproachCycles;
+  s.approach_speed = averaged(s.approach_speed, speed, std::isinf(s.approach_speed));
 }
 
 // The hand speed's moving average (SharedState), from this cycle's measured velocity.
 void track_hand_speed(AgentData& agents) {
   SharedState& s = agents.shared;
   if (!s.hand_velocity_known) return;
-  const double speed = s.hand_velocity.norm();
-  s.hand_speed_average = s.hand_speed_samples == 0 ? speed : s.hand_speed_average + (speed - s.hand_speed_average) / kApproachCycles;
+  s.hand_speed_average = averaged(s.hand_speed_average, s.hand_velocity.norm(), s.hand_speed_samples == 0);
   ++s.hand_speed_samples;
 }
 

@@ -56,6 +56,14 @@ double target_share(const SupportGeometry& g, double zone) {
   return g.edge_distance >= width ? 1.0 : g.edge_distance / width;
 }
 
+// Whether the hand closes on its target too slowly: its approach speed, averaged over a full
+// window (a hand starting from rest is no crawl), below kStallSpeed or its distance over
+// kArrivalHorizon.
+bool hand_crawls(const SharedState& shared) {
+  const double slow = std::max(kStallSpeed, shared.target_distance / kArrivalHorizon);
+  return shared.approach_speed < slow && shared.approach_samples >= kApproachCycles;
+}
+
 // The balance zone's narrowing (controller.hpp). Where the hand stalls with the COM still well
 // inside (the target's and the COM objective's pulls in balance, or a joint that could help held on
 // its limit by the COM's pull), the target takes a larger share of the COM's room, but only then: a
@@ -68,14 +76,6 @@ double target_share(const SupportGeometry& g, double zone) {
 // approach speed) is stalled too: such hands ran to the cycle limit 1.5-2 cm short, with the COM
 // still centimetres inside the edge. The average is judged once it holds a full window: a hand
 // starting from rest is no crawl.
-// Whether the hand closes on its target too slowly: its approach speed, averaged over a full
-// window (a hand starting from rest is no crawl), below kStallSpeed or its distance over
-// kArrivalHorizon.
-bool hand_crawls(const SharedState& shared) {
-  const double slow = std::max(kStallSpeed, shared.target_distance / kArrivalHorizon);
-  return shared.approach_speed < slow && shared.approach_samples >= kApproachCycles;
-}
-
 void narrow_balance_zone(const CycleState& state, SharedState& shared) {
   const bool paced = state.speed.active || state.clearance.priority > 0;
   if (hand_crawls(shared) && !paced)

@@ -14,14 +14,13 @@ void add_robot_options(CLI::App& command, RobotOptions& options) {
   command.add_option("--profile", options.profile, "robot profile (JSON): hand, soles, postures, default gains");
   command.add_option("--support-leg", options.support_leg,
                      "'always': the support leg pulls on the target from the start (the paper); 'on-stall': it keeps "
-                     "the balance only, until the hand stalls (fewer joint reversals); default: the profile's")
-      ->check(CLI::IsMember({"always", "on-stall"}));
+                     "the balance only, until the hand stalls (fewer joint reversals); default: the profile's");
 }
 
 Robot load_robot(const RobotOptions& options) {
   Robot robot = load_robot(options.robot, options.profile.empty() ? std::nullopt : std::optional(options.profile));
   for (const std::string& warning : robot.warnings) std::cerr << "warning: " << warning << "\n";
-  if (!options.support_leg.empty()) robot.carriers_wait_for_stall = options.support_leg == "on-stall";
+  if (!options.support_leg.empty()) robot.carriers_wait_for_stall = support_leg_waits(Json(options.support_leg), "--support-leg");
   return robot;
 }
 
