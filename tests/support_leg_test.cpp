@@ -32,25 +32,14 @@ struct LegSample {
   bool carriers_reach = false;
 };
 
-// HRP-2 with its support leg waiting for a stall (its profile's choice) or pulling from the start.
-Robot hrp2_whose_leg(bool waits) {
-  Robot robot = testing::hrp2().robot;
-  robot.carriers_wait_for_stall = waits;
-  return robot;
-}
-
 std::vector<LegSample> watch(const Vec3& target, Episode& episode) {
-  const auto& h = testing::hrp2();
-  const Robot robot = hrp2_whose_leg(true);
   std::vector<LegSample> samples;
   const auto observe = [&samples](const CycleState& s) {
     const SharedState& shared = s.agents.shared;
     samples.push_back({shared.hand, shared.hand_speed_average, shared.hand_speed_samples, shared.target_distance,
                        shared.approach_speed, shared.approach_samples, shared.carriers_reach});
   };
-  EpisodeOptions options;
-  const Controller c = stance_controller(robot, h.q0, robot.default_gains, {});
-  episode = run_episode(robot.model, c, h.q0, point_task(target), options, observe);
+  episode = testing::hrp2().run(point_task(target), EpisodeOptions{}, {}, observe);
   return samples;
 }
 
@@ -98,7 +87,7 @@ TEST(SupportLeg, TheFloorTargetIsReachedOnceTheLegHasJoined) {
 // Every episode of the point-target presets within issue 6's bounds (0.5 reversals per joint per
 // second, 3 on the worst joint) and reached with a waiting leg; with the paper's law some are not.
 TEST(SupportLeg, PointTargetPresetsMeetTheChatterBounds) {
-  const Robot waiting = hrp2_whose_leg(true), always = hrp2_whose_leg(false);
+  const Robot &waiting = testing::hrp2().robot, &always = testing::hrp2_paper_leg().robot;
   int beyond_with_the_papers_law = 0;
   for (const char* name : {"hrp2_train.json", "hrp2_heldout.json"}) {
     const Scenario scenario = load_scenario(std::string(JOINTLY_CONFIGS) + "/scenarios/" + name);
@@ -120,7 +109,7 @@ TEST(SupportLeg, PointTargetPresetsMeetTheChatterBounds) {
 // The trajectory presets: every path still followed to its end, with less chatter than the
 // paper's law.
 TEST(SupportLeg, TrajectoryPresetsAreFollowedWithLessChatter) {
-  const Robot waiting = hrp2_whose_leg(true), always = hrp2_whose_leg(false);
+  const Robot &waiting = testing::hrp2().robot, &always = testing::hrp2_paper_leg().robot;
   for (const char* name : {"hrp2_trajectory_train.json", "hrp2_trajectory_heldout.json"}) {
     const Scenario scenario = load_scenario(std::string(JOINTLY_CONFIGS) + "/scenarios/" + name);
     const Evaluation papers = Evaluator(always, scenario, FitnessKind::chatter).evaluate(always.default_gains);
