@@ -230,6 +230,24 @@ TEST(TaskEpisode, TheAttractorGlidesAlongThePathNeverMoreThanTheLeadBeyondTheAct
   for (const auto& [attractor, active] : attractors(task)) ASSERT_EQ(attractor, task.waypoints[active]);
 }
 
+// A path up and sharply back down: on the way back the hand's nearest point is on the way back,
+// so the attractor keeps `lead` ahead of the hand. Had the way up been taken for its nearest
+// segment (the point on the way back projects inside it), the attractor would sit on the hand
+// itself a little past the turn, and the hand would stall there (it did, 10 of 15 waypoints in).
+TEST(TaskEpisode, APathThatTurnsBackOnItselfIsFollowedPastTheTurn) {
+  Task task;
+  task.waypoints = sample_polyline({{0.261, -0.314, 0.705}, {0.291, -0.242, 0.935}, {0.222, -0.272, 0.783}}, 0.03);
+  std::vector<double> at{0};
+  for (std::size_t k = 1; k < task.waypoints.size(); ++k) at.push_back(at.back() + (task.waypoints[k] - task.waypoints[k - 1]).norm());
+  const auto seen = attractors(task);  // expects the target reached
+  ASSERT_FALSE(seen.empty());
+  EXPECT_EQ(seen.back().second, static_cast<int>(task.waypoints.size()) - 1);
+  for (const auto& [attractor, active] : seen) {
+    if (active == 0) continue;
+    ASSERT_LE(arc_of_point_on(task.waypoints, attractor), at[active] + task.lead * task.switch_radius + 1e-12);
+  }
+}
+
 TEST(TaskEpisode, FinalDistanceIsThePathStillToGo) {
   // Stopped early, the hand is short of the second waypoint: what remains is the distance to it
   // plus the rest of the path.

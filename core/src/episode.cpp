@@ -44,20 +44,31 @@ std::size_t first_not_passed(const Task& task, std::size_t active, const Vec3& h
 }
 
 // Following the path: where along the waypoint polyline the hand is, and the point `lead`
-// further on that the agents are attracted by. The hand's nearest point is sought on one segment,
-// walking forward only; the attractor never goes more than `lead` beyond the active waypoint, so a
-// hand that falls behind it still closes on it.
+// further on that the agents are attracted by. The hand's nearest point is sought on the segments
+// from the one it was last on to the one ending at the active waypoint, walking forward only; the
+// attractor never goes more than `lead` beyond the active waypoint, so a hand that falls behind it
+// still closes on it. The nearest of those segments, not the first one the hand projects inside:
+// where the path turns back on itself, a point on the way back also projects inside the way out,
+// `lead` short of itself, and the hand held still on such a point (its own attractor).
 struct PathFollower {
   std::vector<double> at;   // at[k]: the arc length from waypoint 0 to waypoint k
   std::size_t segment = 1;  // the segment waypoint[segment - 1] -> waypoint[segment] the hand is on
 
-  double position(const std::vector<Vec3>& w, const Vec3& hand) {
-    for (;; ++segment) {
-      const Vec3 piece = w[segment] - w[segment - 1];
-      const double length = at[segment] - at[segment - 1];
-      const double along = length > 0 ? (hand - w[segment - 1]).dot(piece) / length : 0.0;
-      if (along <= length || segment + 1 == w.size()) return at[segment - 1] + std::clamp(along, 0.0, length);
+  double position(const std::vector<Vec3>& w, const Vec3& hand, std::size_t active) {
+    double nearest = std::numeric_limits<double>::infinity(), arc = 0;
+    const std::size_t from = segment;
+    for (std::size_t k = from; k <= std::max(from, active); ++k) {
+      const Vec3 piece = w[k] - w[k - 1];
+      const double length = at[k] - at[k - 1];
+      const double along = length > 0 ? std::clamp((hand - w[k - 1]).dot(piece) / length, 0.0, length) : 0.0;
+      const double distance = (hand - w[k - 1] - (length > 0 ? along / length : 0.0) * piece).squaredNorm();
+      if (distance < nearest) {
+        nearest = distance;
+        arc = at[k - 1] + along;
+        segment = k;
+      }
     }
+    return arc;
   }
   // The point at arc length `arc`, sought from segment `from` on.
   Vec3 point(const std::vector<Vec3>& w, double arc, std::size_t from) const {
@@ -71,7 +82,7 @@ struct PathFollower {
     const std::vector<Vec3>& w = task.waypoints;
     if (active == 0 || lead <= 0) return w[active];
     // The hand's nearest point may still lie on a segment before the active one, or past it.
-    return point(w, std::min(position(w, hand), at[active]) + lead, std::min(segment, active));
+    return point(w, std::min(position(w, hand, active), at[active]) + lead, std::min(segment, active));
   }
 };
 
