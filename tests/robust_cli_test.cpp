@@ -95,6 +95,24 @@ TEST_F(Robust, SampleTargetsWritesAScenarioEvolveReads) {
   EXPECT_EQ(compared.status, 0) << compared.err;
 }
 
+// --paths: the same draws, grouped into polylines (the first path runs through the first three
+// targets of the same seed), which compare reads as tasks.
+TEST_F(Robust, SampleTargetsWritesPathsThroughTheSampledPoints) {
+  const std::string out = (dir / "paths.json").string();
+  const CliResult r = run("sample-targets --n 2 --paths 3 --spacing 0.04 --seed 9 --out " + out);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto scenario = nlohmann::json::parse(slurp(out));
+  ASSERT_EQ(scenario["tasks"].size(), 2u);
+  EXPECT_FALSE(scenario.contains("targets"));
+  const auto targets = nlohmann::json::parse(run("sample-targets --n 6 --seed 9").out)["targets"];
+  for (int k = 0; k < 6; ++k) EXPECT_EQ(scenario["tasks"][k / 3]["curve"]["polyline"][k % 3], targets[k]) << k;
+  EXPECT_EQ(scenario["tasks"][0]["curve"]["spacing"].get<double>(), 0.04);
+  const CliResult compared = run("compare default --scenario " + out);
+  EXPECT_EQ(compared.status, 0) << compared.err;
+  expect_rejected("sample-targets --paths 1", {"--paths"});
+  expect_rejected("sample-targets --paths 3 --spacing 0", {"--spacing"});
+}
+
 TEST_F(Robust, BadSampleBlocksAreNamed) {
   const std::string out = (dir / "never").string();
   auto rejected = [&](const std::string& sample, const std::vector<std::string>& mentions) {

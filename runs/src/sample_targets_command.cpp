@@ -1,6 +1,7 @@
 // `jointly sample-targets`: the workspace sampler (fitness/sampler.hpp) for users: N targets the
 // robot certainly reaches (each the hand point of a posture that keeps the feet, the limits and
-// the COM), written as a scenario that evolve and compare read.
+// the COM), written as a scenario that evolve and compare read; or, with --paths K, N paths, each
+// a polyline through K such points (the points are reachable, the lines between them need not be).
 #include "cli_common.hpp"
 
 #include <jointly/fitness/sampler.hpp>
@@ -8,15 +9,23 @@
 #include <jointly/runs/output.hpp>
 #include <jointly/runs/run_config.hpp>
 
+#include <algorithm>
 #include <iostream>
 #include <memory>
 
 namespace jointly {
 namespace {
 
+constexpr int kMaxPathPoints = 20;
+// m: the spacing check keeps far inside the task file's own waypoint limit for any path through
+// 20 points of the sampling box
+constexpr double kMinPathSpacing = 0.005, kMaxPathSpacing = 0.5;
+
 struct SampleTargetsCommand {
   RobotOptions robot;
   int n = 10;
+  int path_points = 0;  // 0: plain targets
+  double spacing = 0.03;
   std::uint64_t seed = 1;
   std::string posture;
   std::string out;
@@ -27,9 +36,18 @@ void run(const SampleTargetsCommand& c) {
   const Robot robot = load_robot(c.robot);
   const Eigen::VectorXd& q0 = posture(robot, c.posture.empty() ? robot.start_posture : c.posture, "--posture");
   const SampleSpec box;
-  std::vector<Vec3> targets;
-  for (const SampledTarget& t : sample_targets(robot, q0, box.low, box.high, c.n, c.seed, 0)) targets.push_back(t.target);
-  Json scenario = {{"name", "sampled-seed-" + std::to_string(c.seed)}, {"targets", points_json(targets)}};
+  const int per_episode = std::max(1, c.path_points);
+  std::vector<Vec3> points;
+  for (const SampledTarget& t : sample_targets(robot, q0, box.low, box.high, c.n * per_episode, c.seed, 0)) points.push_back(t.target);
+  Json scenario = {{"name", "sampled-seed-" + std::to_string(c.seed)}};
+  if (c.path_points == 0) {
+    scenario["targets"] = points_json(points);
+  } else {
+    Json tasks = Json::array();
+    for (auto first = points.begin(); first != points.end(); first += per_episode)
+      tasks.push_back({{"curve", {{"polyline", points_json({first, first + per_episode})}, {"spacing", c.spacing}}}});
+    scenario["tasks"] = std::move(tasks);
+  }
   if (!c.posture.empty()) scenario["start_posture"] = c.posture;
   const std::string text = json_output_text(scenario, c.out.empty() ? "stdout" : c.out);
   if (c.out.empty())
@@ -49,6 +67,11 @@ void add_sample_targets_command(CLI::App& app) {
       "written as a scenario (JSON)");
   add_robot_options(*cmd, options->robot);
   cmd->add_option("--n", options->n, "how many targets")->capture_default_str()->check(integer_from(1, kMaxTargets));
+  cmd->add_option("--paths", options->path_points, "write paths instead of targets: polylines through this many sampled points")
+      ->check(integer_from(2, kMaxPathPoints));
+  cmd->add_option("--spacing", options->spacing, "with --paths: the waypoints' spacing along each polyline (m)")
+      ->capture_default_str()
+      ->check(number_from(kMinPathSpacing, kMaxPathSpacing));
   cmd->add_option("--seed", options->seed, "the sampler's seed")->capture_default_str()->check(integer_from(0, kMaxSeed));
   cmd->add_option("--posture", options->posture, "start posture (default: the profile's)");
   cmd->add_option("--out", options->out, "write the scenario here (default: stdout)");

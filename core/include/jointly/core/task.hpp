@@ -21,7 +21,7 @@ struct Task {
   double switch_radius = 0.02;  // m
   // How far ahead of the hand's nearest point on the path the agents' attractor glides, in
   // switching radii, [0, 1): 0 is the paper's attractor, the active waypoint itself (run_episode).
-  double lead = 0.75;
+  double lead = 0.5;
   SpeedProfile speed;           // shape none: the agents' own speed
   std::vector<Shape> obstacles; // world frame: what the robot's bodies must keep clear of
 
