@@ -19,14 +19,20 @@ namespace {
 // the only objective.
 Model arm() { return testing::one_hinge("arm", Vec3::UnitZ(), 1.0, Vec3(0.25, 0, 0)); }
 
+// With alpha = 1 eq. 4 asks 0.5 rad a cycle of the hinge (|d eps / dq| is the 0.5 m lever),
+// clamped to the 3 rad/s speed limit: 15 mrad, 7.5 mm of hand motion, so the paper's fixed gain
+// jumps from one side of the target to the other on every cycle and never gets within 1 mm of it.
+Controller overshooting_hinge(const Model& model) {
+  return make_controller(model, {0, Vec3(0.5, 0, 0)}, {}, {}, uniform_gains(model, 1.0, 0.0));
+}
+const double kHingeTarget = 0.3001;  // rad; not a whole number of steps from 0
+Vec3 hinge_target() { return {0.5 * std::cos(kHingeTarget), 0.5 * std::sin(kHingeTarget), 0}; }
+
 TEST(Chatter, AnAgentWhoseGainOvershootsDampsItselfOut) {
   const Model model = arm();
-  // With alpha = 1 eq. 4 asks 0.5 rad a cycle (|d eps / dq| is the 0.5 m lever), clamped to the
-  // 3 rad/s speed limit: 15 mrad, 7.5 mm of hand motion, so the paper's fixed gain jumps from one
-  // side of the target to the other on every cycle and never gets within 1 mm of it.
-  const Controller c = make_controller(model, {0, Vec3(0.5, 0, 0)}, {}, {}, uniform_gains(model, 1.0, 0.0));
-  const double angle = 0.3001;  // not a whole number of steps from 0
-  const Vec3 target(0.5 * std::cos(angle), 0.5 * std::sin(angle), 0);
+  Controller c = overshooting_hinge(model);
+  c.turn_demand = 0;  // the damping alone: every turn asked is taken at once
+  const Vec3 target = hinge_target();
   CycleState s = make_cycle_state(model, Eigen::VectorXd::Zero(1));
   MetricsRecorder recorder(model, c.period, point_task(target));
   for (int k = 0; k < 60; ++k) {
@@ -41,6 +47,48 @@ TEST(Chatter, AnAgentWhoseGainOvershootsDampsItselfOut) {
   EXPECT_LT(s.agents.shared.target_distance, 1e-4);
   EXPECT_LE(recorder.metrics().chatter * recorder.metrics().time, 13);
   EXPECT_GE(recorder.metrics().chatter * recorder.metrics().time, 1);  // it did overshoot
+}
+
+// The turn demand on the same hinge, recomputed from what the agent shows of itself: the step it
+// was asked (its damping scale times eq. 4's), and the direction of its last step that was not 0.
+// Asked against that direction, it holds still (a step of 0) until the asks add up to the demand or
+// it has waited the longest hold, and it turns back then; asked its way, it moves. It turns no
+// more often than with the damping alone, but takes longer to settle: within 400 cycles (200 are
+// 0.2 mm short), since each of the last, small corrections waits for the longest hold.
+TEST(Chatter, AnAgentTurnsBackOnlyOnceAskedFirmlyEnoughOrLongEnough) {
+  const Model model = arm();
+  const Controller c = overshooting_hinge(model);
+  ASSERT_GT(c.turn_demand, 0);
+  const Vec3 target = hinge_target();
+  CycleState s = make_cycle_state(model, Eigen::VectorXd::Zero(1));
+  MetricsRecorder recorder(model, c.period, point_task(target));
+  double heading = 0, asked_against = 0;
+  int cycles_against = 0, holds = 0, turns_after_a_hold = 0;
+  for (int k = 0; k < 400; ++k) {
+    sense(model, c, target, s);
+    recorder.observe(s);
+    step(model, c, s);
+    const double asked = s.agents.step_scale[0] * -c.gains.alpha_target[0] * s.agents.grad_target[0];
+    const double dq = s.agents.step[0];
+    if (asked * heading >= 0) {
+      asked_against = 0;
+      cycles_against = 0;
+      ASSERT_EQ(dq == 0, asked == 0) << "cycle " << k;
+    } else {
+      asked_against += std::abs(asked);
+      ++cycles_against;
+      const bool hold = asked_against < c.turn_demand && cycles_against * c.period <= c.longest_turn_hold;
+      ASSERT_EQ(dq == 0, hold) << "cycle " << k << ": asked " << asked << ", " << asked_against << " against";
+      if (hold) ++holds;
+      if (!hold && cycles_against > 1) ++turns_after_a_hold;
+    }
+    if (dq != 0) heading = dq > 0 ? 1 : -1;
+  }
+  sense(model, c, target, s);
+  EXPECT_GT(holds, 0);
+  EXPECT_GT(turns_after_a_hold, 0);  // not vacuous: it waited, then turned
+  EXPECT_LT(s.agents.shared.target_distance, 1e-4);
+  EXPECT_LE(recorder.metrics().chatter * recorder.metrics().time, 13);
 }
 
 TEST(Chatter, ALockedShoulderNoLongerMakesTheBodyOscillate) {

@@ -176,8 +176,12 @@ TEST(TaskEpisode, TheStallDetectorWatchesTheDistanceStillToGoNotTheActiveWaypoin
   EpisodeOptions options;
   options.record = true;
   options.stall_cycles = 10;
-  // The paper's support leg: the profile's waits for a stall longer than these 10-cycle windows.
-  const Episode e = testing::hrp2_paper_leg().run(task, options);
+  // The paper's support leg and turns: the profile's leg waits for a stall longer than these
+  // 10-cycle windows, and a joint may hold its turn for 80 cycles.
+  const auto& h = testing::hrp2_paper_leg();
+  Controller c = stance_controller(h.robot, h.q0, h.robot.default_gains);
+  c.turn_demand = 0;
+  const Episode e = run_episode(h.robot.model, c, h.q0, task, options);
   ASSERT_EQ(e.outcome, Outcome::reached) << outcome_name(e.outcome) << " after " << e.cycles << " cycles";
   bool active_distance_would_stall = false;
   for (std::size_t k = 20; k < e.trace.size(); k += 10)

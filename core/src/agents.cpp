@@ -75,6 +75,9 @@ AgentData make_agent_data(const Model& model) {
   a.step_high = Eigen::VectorXd::Zero(n);
   a.step_scale = Eigen::VectorXd::Ones(n);
   a.last_asked_step = Eigen::VectorXd::Zero(n);
+  a.heading = Eigen::VectorXd::Zero(n);
+  a.turn_asked = Eigen::VectorXd::Zero(n);
+  a.turn_cycles = Eigen::VectorXi::Zero(n);
   return a;
 }
 

@@ -144,7 +144,7 @@ constexpr double kBalanceFirstShare = 0.2;
 
 // Each agent damps its own step when it turns back (Rprop's rule, on the agent's own history
 // only): a step asked against the one asked last cycle shrinks the scale by kTurnDamping, every
-// other cycle lets it grow back by kRegrowth up to 1. The paper's fixed gains are kept wherever
+// other cycle lets it grow back by kRegrowth up to 1 if `may_regrow`. The paper's fixed gains are kept wherever
 // the agent goes one way. Where a gain is too large for the curvature it meets (a locked shoulder
 // leaves the hand to the legs and the chest, whose long levers move it by centimetres per cycle)
 // eq. 4 overshoots every cycle and the joints reverse at their speed limit; and near a body the
@@ -155,12 +155,25 @@ constexpr double kBalanceFirstShare = 0.2;
 // scaled, so that damping moves no balance point: scaling the target's part alone would let the
 // balance part win, then lose as the scale grows back, a slower oscillation of its own. Only near
 // the support edge (target share below kBalanceFirstShare) is the balance part left whole.
-double damped_step(double pull, double balance, bool balance_first, double& last_asked, double& scale) {
+double damped_step(double pull, double balance, bool balance_first, bool may_regrow, double& last_asked, double& scale) {
   constexpr double kTurnDamping = 0.5, kRegrowth = 1.2;
   const double asked = pull + balance;
-  scale = asked * last_asked < 0 ? scale * kTurnDamping : std::min(1.0, scale * kRegrowth);
+  scale = asked * last_asked < 0 ? scale * kTurnDamping : may_regrow ? std::min(1.0, scale * kRegrowth) : scale;
   last_asked = asked;
   return scale * pull + (balance_first ? balance : scale * balance);
+}
+
+// Whether agent i holds still instead of turning back (controller.hpp): asked `asked`, its last
+// motion the way of a.heading[i].
+bool holds_its_turn(const Controller& controller, double asked, int i, AgentData& a) {
+  if (asked * a.heading[i] >= 0) {
+    a.turn_asked[i] = 0;
+    a.turn_cycles[i] = 0;
+    return false;
+  }
+  a.turn_asked[i] += std::abs(asked);
+  ++a.turn_cycles[i];
+  return a.turn_asked[i] < controller.turn_demand && a.turn_cycles[i] * controller.period <= controller.longest_turn_hold;
 }
 
 // How many times larger agent i's step dq, now taken (q is where it ended), could have been
@@ -239,13 +252,23 @@ void step(const Model& model, const Controller& controller, CycleState& state) {
     // law (the hand's speed swung between 0.1 and 0.2 m/s every other cycle in a deep squat, with
     // K_s,i multiplying the request or not), and every motion is the speed law's to pace.
     const double legs_request = state.speed.active ? 0.0 : state.holds.carrier_request[i];
-    const double asked = damped_step(target_part + clearance_part + legs_request, com_part, balance_first, a.last_asked_step[i], a.step_scale[i]);
+    // An agent asked against its last motion (it may hold its turn, below) keeps its damping as it
+    // is: regrown while held, it turned back undamped (a hinge whose gain overshoots turned 41
+    // times in 200 cycles, against 13 with the damping alone).
+    const double pull = target_part + clearance_part + legs_request;
+    const bool may_hold = !balance_first && !state.speed.active;
+    const bool against = may_hold && (pull + com_part) * a.heading[i] < 0;
+    const double asked = damped_step(pull, com_part, balance_first, !against, a.last_asked_step[i], a.step_scale[i]);
     step_interval(joint, reach, controller.period, state.speed.active, a.step[i], a.step_low[i], a.step_high[i]);
-    a.step[i] = agent_step(joint, state.kinematics.q[i], asked, a.step_low[i], a.step_high[i]);
+    a.step[i] = may_hold && holds_its_turn(controller, asked, i, a)
+                    ? 0.0
+                    : agent_step(joint, state.kinematics.q[i], asked, a.step_low[i], a.step_high[i]);
   }
   if (state.speed.active) state.speed.asked = a.step;
   step_holding_feet(model, controller.holds, controller.locked, controller.period, {a.step_low, a.step_high},
                     state.kinematics, state.holds, a.step);
+  for (int i = 0; i < model.size(); ++i)
+    if (a.step[i] != 0) a.heading[i] = a.step[i] > 0 ? 1.0 : -1.0;
   if (state.speed.active) record_contributions(model, state);
 }
 

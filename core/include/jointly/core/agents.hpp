@@ -88,6 +88,12 @@ struct AgentData {
   double speed_share = 1;        // the share of its speed limit every agent could use in it (controller.hpp)
   Eigen::VectorXd step_scale;       // each agent's own damping of its step, in (0, 1]
   Eigen::VectorXd last_asked_step;  // and the step eq. 4 asked of it last cycle, undamped (controller.hpp)
+  // Each agent's turning back (controller.hpp, Controller::turn_demand): the sign of the last
+  // step it took that was not 0 (0 before its first), and the sum of |step| asked of it against
+  // that direction and the cycles it was asked so, since it was last asked its way.
+  Eigen::VectorXd heading;
+  Eigen::VectorXd turn_asked;
+  Eigen::VectorXi turn_cycles;
 };
 
 AgentData make_agent_data(const Model& model);

@@ -21,6 +21,16 @@ struct Gains {
 
 Gains uniform_gains(const Model& model, double alpha_target, double alpha_com);
 
+// A joint turns back only once the steps asked of it against its last motion add up to
+// kTurnDemand, or after kLongestTurnHold (Controller::turn_demand and longest_turn_hold; step()
+// below). The demand is a few cycles of an arm agent's step under the default gains and hundreds
+// of the tenth-of-a-milliradian steps that flip sign at a joint's turning point or where the
+// objectives balance each other; the longest hold lets a crawling hand's small but steady asks
+// turn a joint too (without it a crawling tolerance trial ran to the cycle limit; README,
+// "Smooth motion").
+inline constexpr double kTurnDemand = 0.05;      // rad
+inline constexpr double kLongestTurnHold = 0.4;  // s
+
 struct Controller {
   BodyPoint hand;
   SupportPolygon support;       // empty: no balance objective (a fixed-base arm)
@@ -37,6 +47,11 @@ struct Controller {
   // Whether the hip carriers wait for a stall before they pull on the target (kCarrierStallSpeed
   // below); false: eq. 4 for every agent from the start, as in the paper.
   bool carriers_wait_for_stall = false;
+  // rad: how much every agent must be asked to step against its last motion, summed over the
+  // cycles since, before it turns back; until then, and for at most longest_turn_hold (s), it
+  // holds still (step() below). 0: it turns at once, as in the paper.
+  double turn_demand = kTurnDemand;
+  double longest_turn_hold = kLongestTurnHold;
 };
 
 // Checks that the sizes agree with the model; no agent is locked yet.
@@ -112,8 +127,14 @@ inline constexpr double kCarrierStallSpeed = 0.02;  // m/s
 // a step that flips every cycle, damp themselves out, from what the agent knows of itself); the
 // balance part is left whole where the target's share is below 0.2. A hip carrier adds to its
 // step what the held legs ask of it to keep off their limits (ask_carriers in hold.hpp; not under
-// hand speed control). Then the legs follow (step_holding_feet in hold.hpp: a leg vetoes what it
-// cannot follow). Leaves the frames current, and agents.step as what every joint did; under speed
+// hand speed control). An agent asked to step against its last motion holds still instead, until
+// the steps so asked since add up to Controller::turn_demand or for longest_turn_hold at most,
+// but not under hand speed control (the
+// speed law paces every step) nor where the target's share is below 0.2 (the balance part must
+// answer at once): an agent's small steps that flip sign at its turning point, or around a
+// balance point of the objectives, never add up (a step asked its own way starts the sum again),
+// while a real turn is asked of it firmly. Then the legs follow (step_holding_feet in
+// hold.hpp: a leg vetoes what it cannot follow). Leaves the frames current, and agents.step as what every joint did; under speed
 // control every agent's contribution dP/dq_i dq_i to the hand's motion and whether a limit
 // clamped its step.
 void step(const Model& model, const Controller& controller, CycleState& state);
