@@ -58,7 +58,7 @@ TEST(Chatter, AnAgentWhoseGainOvershootsDampsItselfOut) {
 TEST(Chatter, AnAgentTurnsBackOnlyOnceAskedFirmlyEnoughOrLongEnough) {
   const Model model = arm();
   const Controller c = overshooting_hinge(model);
-  ASSERT_GT(c.turn_demand, 0);
+  ASSERT_EQ(c.turn_demand, kTurnDemand);  // the controller's own default
   const Vec3 target = hinge_target();
   CycleState s = make_cycle_state(model, Eigen::VectorXd::Zero(1));
   MetricsRecorder recorder(model, c.period, point_task(target));
@@ -89,6 +89,39 @@ TEST(Chatter, AnAgentTurnsBackOnlyOnceAskedFirmlyEnoughOrLongEnough) {
   EXPECT_GT(turns_after_a_hold, 0);  // not vacuous: it waited, then turned
   EXPECT_LT(s.agents.shared.target_distance, 1e-4);
   EXPECT_LE(recorder.metrics().chatter * recorder.metrics().time, 13);
+}
+
+// The turn demand on HRP-2 (Robot::turn_demand, the profile's "turn_demand"): every path of the
+// trajectory presets is still followed to its end, each within issue 6's bounds (0.5 reversals per
+// joint per second, 3 on the worst joint), where turning at once leaves some beyond; round
+// obstacles, every task is still reached, and fewer are beyond the bounds.
+TEST(Chatter, TheTurnDemandKeepsThePresetPathsWithinTheBoundsAndCalmsTheObstacleTasks) {
+  const Robot& demanding = testing::hrp2().robot;
+  ASSERT_EQ(demanding.turn_demand, kTurnDemand);
+  Robot at_once = demanding;
+  at_once.turn_demand = 0;
+  const auto beyond = [](const EpisodeResult& r) { return r.metrics.chatter > 0.5 || r.metrics.chatter_worst_joint > 3.0; };
+  int paths_beyond_at_once = 0, tasks_beyond = 0, tasks_beyond_at_once = 0;
+  for (const char* name : {"hrp2_trajectory_train.json", "hrp2_trajectory_heldout.json", "hrp2_obstacles_train.json",
+                           "hrp2_obstacles_heldout.json"}) {
+    const Scenario scenario = load_scenario(std::string(JOINTLY_CONFIGS) + "/scenarios/" + name);
+    const bool paths = std::string(name).find("trajectory") != std::string::npos;
+    const Evaluator demands(demanding, scenario, FitnessKind::chatter), turns(at_once, scenario, FitnessKind::chatter);
+    for (const EpisodeSpec& spec : demands.episodes()) {
+      const EpisodeResult r = demands.run(demanding.default_gains, spec), now = turns.run(at_once.default_gains, spec);
+      EXPECT_EQ(r.outcome, Outcome::reached) << name;
+      EXPECT_EQ(now.outcome, Outcome::reached) << name;
+      if (paths) {
+        EXPECT_FALSE(beyond(r)) << name << ": chatter " << r.metrics.chatter << ", worst joint " << r.metrics.chatter_worst_joint;
+        paths_beyond_at_once += beyond(now);
+      } else {
+        tasks_beyond += beyond(r);
+        tasks_beyond_at_once += beyond(now);
+      }
+    }
+  }
+  EXPECT_GE(paths_beyond_at_once, 2);
+  EXPECT_LT(tasks_beyond, tasks_beyond_at_once);
 }
 
 TEST(Chatter, ALockedShoulderNoLongerMakesTheBodyOscillate) {

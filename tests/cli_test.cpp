@@ -153,6 +153,8 @@ TEST_F(Cli, BadProfilesAreRejected) {
   expect_rejected("robot --profile " + file("p.json", seventeen_detours + "]}"), {"p.json", "stall_detours", "at most 16"});
   expect_rejected("robot --profile " + file("p.json", R"({"max_acceleration": 0})"), {"p.json", "max_acceleration"});
   expect_rejected("robot --profile " + file("p.json", R"({"max_acceleration": "fast"})"), {"p.json", "max_acceleration"});
+  expect_rejected("robot --profile " + file("p.json", R"({"turn_demand": -0.01})"), {"p.json", "turn_demand"});
+  expect_rejected("reach --target 0.3 -0.3 0.8 --turn-demand 2", {"--turn-demand"});
   // Collision shapes: a mesh (what a URDF's mesh-only link has), an unknown kind, a negative radius.
   const std::string hand = R"({"hand": {"link": "RARM_LINK6"}, "collision": {"shapes": [{"link": "RARM_LINK6", )";
   expect_rejected("robot --profile " + file("p.json", hand + R"("kind": "mesh", "filename": "hand.stl"}]}})"),

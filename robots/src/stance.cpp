@@ -33,6 +33,7 @@ Controller stance_controller(const Robot& robot, const Eigen::VectorXd& q0, Gain
   c.collision = robot.collision;
   c.stall_detours = robot.stall_detours;
   c.carriers_wait_for_stall = robot.carriers_wait_for_stall;
+  c.turn_demand = robot.turn_demand;
   return c;
 }
 

@@ -15,12 +15,17 @@ void add_robot_options(CLI::App& command, RobotOptions& options) {
   command.add_option("--support-leg", options.support_leg,
                      "'always': the support leg pulls on the target from the start (the paper); 'on-stall': it keeps "
                      "the balance only, until the hand stalls (fewer joint reversals); default: the profile's");
+  command.add_option("--turn-demand", options.turn_demand,
+                     "rad: how much a joint must be asked to step against its last motion before it turns back; 0: at "
+                     "once (the paper); default: the profile's")
+      ->check(number_from(0, kMaxTurnDemand));
 }
 
 Robot load_robot(const RobotOptions& options) {
   Robot robot = load_robot(options.robot, options.profile.empty() ? std::nullopt : std::optional(options.profile));
   for (const std::string& warning : robot.warnings) std::cerr << "warning: " << warning << "\n";
   if (!options.support_leg.empty()) robot.carriers_wait_for_stall = support_leg_waits(Json(options.support_leg), "--support-leg");
+  if (options.turn_demand) robot.turn_demand = *options.turn_demand;
   return robot;
 }
 

@@ -5,6 +5,7 @@
 #include <jointly/robots/robot.hpp>
 
 #include <CLI/CLI.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -14,6 +15,7 @@ struct RobotOptions {
   std::string robot;  // empty: the profile's "urdf", else hrp2
   std::string profile;
   std::string support_leg;  // "always" or "on-stall" (Controller::carriers_wait_for_stall); empty: the profile's
+  std::optional<double> turn_demand;  // Controller::turn_demand (rad); none: the profile's
 };
 
 void add_robot_options(CLI::App& command, RobotOptions& options);

@@ -30,6 +30,9 @@
 //   "support_leg": "always" | "on-stall": whether the support leg (the joints that carry a held
 //            leg's hip) pulls on the target from the start, as in the paper, or keeps the balance
 //            only until the hand stalls (Controller::carriers_wait_for_stall); "always" by default
+//   "turn_demand": rad, from 0 to 1: how much an agent must be asked to step against its last
+//            motion before it turns back (Controller::turn_demand, controller.hpp); 0 turns at
+//            once, as in the paper; kTurnDemand by default
 // Without a profile, or without soles, the URDF root link is the world frame, the hand (unless
 // named) is the end of the longest chain, and there is no balance objective: a fixed-base arm.
 //
@@ -67,6 +70,7 @@ struct Robot {
   CollisionModel collision;           // shapes and self-collision pairs (clearance.hpp)
   std::vector<Vec3> stall_detours;    // Controller::stall_detours
   bool carriers_wait_for_stall = false;  // Controller::carriers_wait_for_stall
+  double turn_demand = kTurnDemand;      // Controller::turn_demand
   std::vector<std::string> warnings;  // one line each, for the user (a skipped mesh shape)
 };
 
@@ -75,6 +79,7 @@ constexpr double kMaxGain = 1000;
 constexpr std::size_t kMaxBodyShapes = 1000;
 constexpr std::size_t kMaxStallDetours = 16;
 constexpr double kMinAcceleration = 1e-6, kMaxAcceleration = 1e6;
+constexpr double kMaxTurnDemand = 1;  // rad
 
 // Profiles (profile.cpp). "hrp2" is the built-in HRP-2; anything else is a URDF file; empty: the
 // profile's "urdf" (relative to the profile), else the built-in HRP-2. The profile, when given, is
