@@ -1,5 +1,6 @@
 // Islands of a GA on two MPI ranks: what migrates, determinism, resume, and what migration buys.
 #include "island_test_support.hpp"
+#include "../support/hrp2_robot.hpp"
 
 #include <jointly/core/error.hpp>
 #include <jointly/evolve/gain_problem.hpp>
@@ -111,8 +112,7 @@ double best_of_islands(int every) {
   RunConfig c = read_run_config(std::string(JOINTLY_CONFIGS) + "/smoke.json");
   c.seed = 1;
   c.migration = {every, 2, Topology::ring};
-  Robot robot = load_robot("hrp2");
-  robot.carriers_wait_for_stall = false;  // the paper's support leg, under which the figures below were measured
+  const Robot robot = testing::hrp2_robot(false);  // the paper's support leg, under which the figures below were measured
   GainProblem problem(Evaluator(robot, c.scenario, c.fitness), c.gene_min, c.gene_max);
   const Genes start = problem.genes(robot.default_gains);
   std::unique_ptr<Island> island = make_island(c, std::move(problem), start, network());

@@ -2,15 +2,21 @@
 // the episode tests share.
 #pragma once
 
+#include "hrp2_robot.hpp"
+
 #include <jointly/core/episode.hpp>
 #include <jointly/robots/robot.hpp>
 
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace jointly::testing {
 
 struct Hrp2Stance {
+  Hrp2Stance() = default;
+  explicit Hrp2Stance(Robot r) : robot(std::move(r)) {}
+
   Robot robot = load_robot("hrp2");
   Eigen::VectorXd q0 = posture(robot, robot.start_posture);
 
@@ -45,11 +51,7 @@ inline const Hrp2Stance& hrp2() {
 // (Controller::carriers_wait_for_stall false): for the tests whose episodes were chosen under
 // that law because they stall, take detours or need the leg's veto.
 inline const Hrp2Stance& hrp2_paper_leg() {
-  static const Hrp2Stance stance = [] {
-    Hrp2Stance s;
-    s.robot.carriers_wait_for_stall = false;
-    return s;
-  }();
+  static const Hrp2Stance stance(hrp2_robot(false));
   return stance;
 }
 

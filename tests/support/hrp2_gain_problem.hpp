@@ -1,8 +1,9 @@
 // The HRP-2 gain problem on a few targets: what the optimiser tests and benchmarks run on.
 #pragma once
 
+#include "hrp2_robot.hpp"
+
 #include <jointly/evolve/gain_problem.hpp>
-#include <jointly/robots/robot.hpp>
 
 #include <string>
 #include <vector>
@@ -23,12 +24,6 @@ struct Hrp2GainProblem {
   Hrp2GainProblem(const Scenario& scenario, FitnessKind kind, bool support_leg_waits = true)
       : robot(hrp2_robot(support_leg_waits)), problem(Evaluator(robot, scenario, kind)), default_genes(problem.genes(robot.default_gains)) {}
   Hrp2GainProblem(const Hrp2GainProblem&) = delete;
-
-  static Robot hrp2_robot(bool support_leg_waits) {
-    Robot r = load_robot("hrp2");
-    r.carriers_wait_for_stall = support_leg_waits;
-    return r;
-  }
 
   Robot robot;
   GainProblem problem;
