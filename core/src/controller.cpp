@@ -144,8 +144,8 @@ constexpr double kBalanceFirstShare = 0.2;
 
 // Each agent damps its own step when it turns back (Rprop's rule, on the agent's own history
 // only): a step asked against the one asked last cycle shrinks the scale by kTurnDamping, every
-// other cycle lets it grow back by kRegrowth up to 1 if `may_regrow`. The paper's fixed gains are kept wherever
-// the agent goes one way. Where a gain is too large for the curvature it meets (a locked shoulder
+// other cycle lets it grow back by kRegrowth up to 1 (if `may_regrow`). The paper's fixed gains
+// are kept wherever the agent goes one way. Where a gain is too large for the curvature it meets (a locked shoulder
 // leaves the hand to the legs and the chest, whose long levers move it by centimetres per cycle)
 // eq. 4 overshoots every cycle and the joints reverse at their speed limit; and near a body the
 // target, clearance and balance parts of a knee's or an ankle's step are each 2-5 mrad and cancel
@@ -163,10 +163,10 @@ double damped_step(double pull, double balance, bool balance_first, bool may_reg
   return scale * pull + (balance_first ? balance : scale * balance);
 }
 
-// Whether agent i holds still instead of turning back (controller.hpp): asked `asked`, its last
-// motion the way of a.heading[i].
-bool holds_its_turn(const Controller& controller, double asked, int i, AgentData& a) {
-  if (asked * a.heading[i] >= 0) {
+// Whether agent i holds still instead of turning back (controller.hpp): asked `asked`, `against`
+// its last motion (a.heading[i]) or not.
+bool holds_its_turn(const Controller& controller, bool against, double asked, int i, AgentData& a) {
+  if (!against) {
     a.turn_asked[i] = 0;
     a.turn_cycles[i] = 0;
     return false;
@@ -254,13 +254,13 @@ void step(const Model& model, const Controller& controller, CycleState& state) {
     const double legs_request = state.speed.active ? 0.0 : state.holds.carrier_request[i];
     // An agent asked against its last motion (it may hold its turn, below) keeps its damping as it
     // is: regrown while held, it turned back undamped (a hinge whose gain overshoots turned 41
-    // times in 200 cycles, against 13 with the damping alone).
+    // times in 200 cycles, against at most 13 with the damping alone).
     const double pull = target_part + clearance_part + legs_request;
     const bool may_hold = !balance_first && !state.speed.active;
     const bool against = may_hold && (pull + com_part) * a.heading[i] < 0;
     const double asked = damped_step(pull, com_part, balance_first, !against, a.last_asked_step[i], a.step_scale[i]);
     step_interval(joint, reach, controller.period, state.speed.active, a.step[i], a.step_low[i], a.step_high[i]);
-    a.step[i] = may_hold && holds_its_turn(controller, asked, i, a)
+    a.step[i] = holds_its_turn(controller, against, asked, i, a)
                     ? 0.0
                     : agent_step(joint, state.kinematics.q[i], asked, a.step_low[i], a.step_high[i]);
   }
