@@ -76,9 +76,9 @@ bool hand_crawls(const SharedState& shared) {
 // approach speed) is stalled too: such hands ran to the cycle limit 1.5-2 cm short, with the COM
 // still centimetres inside the edge. The average is judged once it holds a full window: a hand
 // starting from rest is no crawl.
-void narrow_balance_zone(const CycleState& state, SharedState& shared) {
+void narrow_balance_zone(const CycleState& state, bool crawls, SharedState& shared) {
   const bool paced = state.speed.active || state.clearance.priority > 0;
-  if (hand_crawls(shared) && !paced)
+  if (crawls && !paced)
     shared.balance_zone = std::max(kNarrowestBalanceZone, shared.balance_zone * kZoneNarrowing);
 }
 
@@ -88,10 +88,10 @@ void narrow_balance_zone(const CycleState& state, SharedState& shared) {
 // the balance zone judges it (without it the floor target's hand crawled into a stall detour
 // before the leg joined: 1386 cycles, against 446). The flag never drops within an episode, so
 // that the carriers cannot cycle with the stall they answer.
-void let_carriers_reach(const Controller& controller, const CycleState& state, SharedState& shared) {
+void let_carriers_reach(const Controller& controller, const CycleState& state, bool crawls, SharedState& shared) {
   const bool from_start = !controller.carriers_wait_for_stall || state.speed.active || !state.clearance.obstacles.empty();
   const bool stalled = shared.hand_speed_samples >= kApproachCycles && shared.hand_speed_average < kCarrierStallSpeed;
-  if (from_start || stalled || hand_crawls(shared)) shared.carriers_reach = true;
+  if (from_start || stalled || crawls) shared.carriers_reach = true;
 }
 
 // Whether agent i follows the objectives: neither locked nor in a held leg.
@@ -145,12 +145,12 @@ constexpr double kBalanceFirstShare = 0.2;
 // Each agent damps its own step when it turns back (Rprop's rule, on the agent's own history
 // only): a step asked against the one asked last cycle shrinks the scale by kTurnDamping, every
 // other cycle lets it grow back by kRegrowth up to 1 (if `may_regrow`). The paper's fixed gains
-// are kept wherever the agent goes one way. Where a gain is too large for the curvature it meets (a locked shoulder
-// leaves the hand to the legs and the chest, whose long levers move it by centimetres per cycle)
-// eq. 4 overshoots every cycle and the joints reverse at their speed limit; and near a body the
-// target, clearance and balance parts of a knee's or an ankle's step are each 2-5 mrad and cancel
-// to a few tenths of a mrad whose sign flips every cycle (the three objectives' balance point
-// oscillates). The turn is judged on the whole step, the balance part included, since it is the
+// are kept wherever the agent goes one way. Where a gain is too large for the curvature it meets
+// (a locked shoulder leaves the hand to the legs and the chest, whose long levers move it by
+// centimetres per cycle) eq. 4 overshoots every cycle and the joints reverse at their speed limit;
+// and near a body the target, clearance and balance parts of a knee's or an ankle's step are each
+// 2-5 mrad and cancel to a few tenths of a mrad whose sign flips every cycle (the three
+// objectives' balance point oscillates). The turn is judged on the whole step, the balance part included, since it is the
 // sum that flips while the target and clearance parts alone keep their sign; and the whole step is
 // scaled, so that damping moves no balance point: scaling the target's part alone would let the
 // balance part win, then lose as the scale grows back, a slower oscillation of its own. Only near
@@ -224,8 +224,9 @@ void adapt_speed(const Controller& controller, CycleState& state) {
 
 void step(const Model& model, const Controller& controller, CycleState& state) {
   AgentData& a = state.agents;
-  narrow_balance_zone(state, a.shared);
-  let_carriers_reach(controller, state, a.shared);
+  const bool crawls = hand_crawls(a.shared);  // both read it; the zone's narrowing leaves it as it is
+  narrow_balance_zone(state, crawls, a.shared);
+  let_carriers_reach(controller, state, crawls, a.shared);
   const double gamma = a.shared.balance ? target_share(a.shared.support, a.shared.balance_zone) : 1.0;
   const Eigen::VectorXd& speed_gain = state.speed.gain;
   const double clear = state.clearance.priority;
