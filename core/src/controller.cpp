@@ -149,12 +149,13 @@ constexpr double kBalanceFirstShare = 0.2;
 // (a locked shoulder leaves the hand to the legs and the chest, whose long levers move it by
 // centimetres per cycle) eq. 4 overshoots every cycle and the joints reverse at their speed limit;
 // and near a body the target, clearance and balance parts of a knee's or an ankle's step are each
-// 2-5 mrad and cancel to a few tenths of a mrad whose sign flips every cycle (the three
-// objectives' balance point oscillates). The turn is judged on the whole step, the balance part included, since it is the
-// sum that flips while the target and clearance parts alone keep their sign; and the whole step is
-// scaled, so that damping moves no balance point: scaling the target's part alone would let the
-// balance part win, then lose as the scale grows back, a slower oscillation of its own. Only near
-// the support edge (target share below kBalanceFirstShare) is the balance part left whole.
+// 2-5 mrad and cancel to a few tenths of a mrad whose sign flips every cycle (the three objectives'
+// balance point oscillates). The turn is judged on the whole step, the balance part included, since
+// it is the sum that flips while the target and clearance parts alone keep their sign; and the
+// whole step is scaled, so that damping moves no balance point: scaling the target's part alone
+// would let the balance part win, then lose as the scale grows back, a slower oscillation of its
+// own. Only near the support edge (target share below kBalanceFirstShare) is the balance part left
+// whole.
 double damped_step(double pull, double balance, bool balance_first, bool may_regrow, double& last_asked, double& scale) {
   constexpr double kTurnDamping = 0.5, kRegrowth = 1.2;
   const double asked = pull + balance;
