@@ -74,9 +74,10 @@ TEST(Acceleration, TheProfileSetsTheLimitAndAUrdfAloneHasNone) {
 // The same for the turn demand: the profile's key, else the controller's default.
 TEST(TurnDemand, TheProfileSetsItAndTheStanceControllerCarriesIt) {
   const std::string dir = ::testing::TempDir();
-  std::ofstream(dir + "/hrp2.urdf") << builtin_hrp2_urdf();
-  std::ofstream(dir + "/at_once.json") << R"({"urdf": "hrp2.urdf", "turn_demand": 0})";
-  const Robot at_once = load_robot("", dir + "/at_once.json"), urdf = load_robot(dir + "/hrp2.urdf");
+  // Files of its own: ctest runs the test above at the same time, and it writes hrp2.urdf.
+  std::ofstream(dir + "/turn_demand_hrp2.urdf") << builtin_hrp2_urdf();
+  std::ofstream(dir + "/at_once.json") << R"({"urdf": "turn_demand_hrp2.urdf", "turn_demand": 0})";
+  const Robot at_once = load_robot("", dir + "/at_once.json"), urdf = load_robot(dir + "/turn_demand_hrp2.urdf");
   EXPECT_EQ(at_once.turn_demand, 0.0);
   EXPECT_EQ(urdf.turn_demand, kTurnDemand);
   EXPECT_EQ(stance_controller(at_once, Eigen::VectorXd::Zero(at_once.model.size()), at_once.default_gains).turn_demand, 0.0);
