@@ -149,6 +149,8 @@ TEST_F(Evolve, ConfigErrorsNameTheirKey) {
            {"chatter_bounds.worst_joint"});
   rejected(R"({)" + scenario + R"(, "fitness": "time", "chatter_bounds": {"worst": 3}})", {"chatter_bounds", "worst", "unknown key"});
   rejected(R"({)" + scenario + R"(, "fitness": "time", "support_leg": "sometimes"})", {"support_leg", "sometimes"});
+  rejected(R"({)" + scenario + R"(, "fitness": "time", "turn_demand": -0.01})", {"turn_demand", "-0.01"});
+  rejected(R"({)" + scenario + R"(, "fitness": "time", "turn_demand": "firm"})", {"turn_demand", "number"});
 }
 
 TEST_F(Evolve, TheSupportLegKeyReachesTheEpisodes) {
@@ -164,6 +166,22 @@ TEST_F(Evolve, TheSupportLegKeyReachesTheEpisodes) {
     return alpha["fitness"]["value"].get<double>();
   };
   EXPECT_LT(chatter_with("on-stall"), 0.5 * chatter_with("always"));
+}
+
+TEST_F(Evolve, TheTurnDemandKeyReachesTheEpisodes) {
+  // The same two candidates (same seed) on two targets: turning at once (0, the paper) reads 0.225
+  // reversals per joint and second, the profile's 0.05 rad 0.188; no key is the profile's.
+  auto chatter_with = [&](const std::string& name, const std::string& key) {
+    const std::string config = file(name + ".json", R"({
+      "robot": "hrp2", "scenario": {"targets": [[0.3, -0.3, 0.8], [0.2, -0.4, 0.4]]}, "fitness": "chatter",
+      "population": 2, "generations": 0)" + key + "}");
+    const auto alpha = nlohmann::json::parse(evolve(config, name));
+    EXPECT_EQ(alpha["fitness"]["reached"], 2) << name;
+    return alpha["fitness"]["value"].get<double>();
+  };
+  const double profile = chatter_with("profile", "");
+  EXPECT_EQ(chatter_with("same", R"(, "turn_demand": 0.05)"), profile);
+  EXPECT_GT(chatter_with("at_once", R"(, "turn_demand": 0)"), 1.1 * profile);
 }
 
 }  // namespace

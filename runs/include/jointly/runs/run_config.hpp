@@ -40,6 +40,10 @@
 //                                                 until the hand stalls
 //                                                 (Controller::carriers_wait_for_stall); default:
 //                                                 the robot profile's
+//   "turn_demand": 0.05                           rad, 0 to 1: how much a joint must be asked to
+//                                                 step against its last motion before it turns
+//                                                 back (Controller::turn_demand); 0: at once, as
+//                                                 in the paper; default: the robot profile's
 // }
 //
 // Ranges (integers are read at full width, never narrowed):
@@ -97,11 +101,13 @@ struct RunConfig {
   int heldout_every = 5;
   ChatterBounds chatter_bounds;  // none unless the config sets them
   std::optional<bool> carriers_wait_for_stall;  // "support_leg"; none: the robot profile's
+  std::optional<double> turn_demand;            // rad; none: the robot profile's
   Json source;  // the config as read (scenario inlined), kept in alpha.json
 };
 
 RunConfig read_run_config(const std::string& path);
-// The config's robot ("robot", "profile"), its support leg as "support_leg" says if it does.
+// The config's robot ("robot", "profile"), with its support leg and turn demand as
+// "support_leg" and "turn_demand" say if they do.
 Robot load_robot(const RunConfig& c);
 // An "optimizer" object (the schema above) into `c`: optimizer, ga, nlopt, pagmo, polish and
 // polish_evaluations; `where` names the object in messages.
