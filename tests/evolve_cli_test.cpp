@@ -123,6 +123,27 @@ TEST_F(Evolve, CompareDefaultsToTheHeldOutScenario) {
   EXPECT_NE(r.out.find("hrp2-heldout"), std::string::npos) << r.out;
 }
 
+TEST_F(Evolve, CompareKeepsTheBodiesApartWhenAskedAsReachDoes) {
+  // By the right shin the bodies come near each other: keeping them apart takes 540 cycles where
+  // the straight reach takes 505. compare's one episode is reach's, either way.
+  const std::string scenario = file("near_body.json", R"({"targets": [[0.2, -0.05, 0.1]], "max_cycles": 4000})");
+  auto compared_time = [&](const std::string& self) {
+    const std::string out = (dir / ("near_" + self + ".json")).string();
+    const CliResult r = run("compare default --scenario " + scenario + " --self-collision " + self + " --out " + out);
+    EXPECT_EQ(r.status, 0) << r.err;
+    return nlohmann::json::parse(slurp(out))["rows"][0]["largest_metrics"]["time_s"].get<double>();
+  };
+  auto reached_time = [&](const std::string& self) {
+    const CliResult r = run("reach --target 0.2 -0.05 0.1 --json --self-collision " + self);
+    EXPECT_EQ(r.status, 0) << r.err;
+    return nlohmann::json::parse(r.out)["cycles"].get<int>() * 0.005;
+  };
+  EXPECT_NEAR(compared_time("on"), reached_time("on"), 1e-9);
+  EXPECT_NEAR(compared_time("off"), reached_time("off"), 1e-9);
+  EXPECT_GT(compared_time("on"), compared_time("off") + 0.1);
+  expect_rejected("compare default --scenario " + scenario + " --self-collision maybe", {"--self-collision", "maybe"});
+}
+
 TEST_F(Evolve, ConfigErrorsNameTheirKey) {
   const std::string out = (dir / "never").string();
   auto rejected = [&](const std::string& config, const std::vector<std::string>& mentions) {

@@ -35,6 +35,7 @@ struct CompareCommand {
   std::string out;
   int threads = 2;
   std::optional<std::uint64_t> heldout_seed;
+  std::string self_collision = "off";
 };
 
 struct Row {
@@ -133,7 +134,8 @@ Evaluator judge(const Robot& robot, const Scenario& scenario, std::optional<std:
 void run(const CompareCommand& c) {
   const fs::path base = output_base(c.out);
   if (!c.out.empty()) check_writable_file(base.string() + ".json");
-  const Robot robot = load_robot(c.robot);
+  Robot robot = load_robot(c.robot);
+  robot.self_collision = c.self_collision == "on";
   const Scenario scenario = c.scenario_file.empty()
                                 ? read_scenario(Json::parse(builtin_heldout_scenario()), "built-in held-out scenario")
                                 : load_scenario(c.scenario_file);
@@ -170,6 +172,10 @@ void add_compare_command(CLI::App& app) {
   cmd->add_option("--heldout-seed", options->heldout_seed,
                   "judge on the held-out episodes that `evolve` with this seed judges its champion on");
   cmd->add_option("--out", options->out, "write FILE.json and FILE.csv, both or neither (FILE may end in .json or .csv)");
+  cmd->add_option("--self-collision", options->self_collision,
+                  "keep the robot's bodies clear of each other, as reach does by default (off: as evolve does)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"on", "off"}));
   cmd->add_option("--threads", options->threads, "evaluation threads")->capture_default_str()->check(integer_from(1, kMaxThreads));
   cmd->callback([options] { run(*options); });
 }

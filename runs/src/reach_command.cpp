@@ -174,12 +174,12 @@ Json closest_approach_json(const Robot& robot, const Episode& e) {
 void run(ReachCommand c) {
   const Task task = task_of(c);
   if (!c.out_file.empty()) check_writable_file(c.out_file);
-  const Robot robot = load_robot(c.robot);
+  Robot robot = load_robot(c.robot);
+  robot.self_collision = c.self_collision == "on";
   const Gains gains = c.alpha_file.empty() ? robot.default_gains : read_gains(robot, c.alpha_file);
   const std::vector<int> failed = joint_indices(robot, c.failed, "--fail");
   const Eigen::VectorXd& q0 = posture(robot, c.posture.empty() ? robot.start_posture : c.posture, "--posture");
   Controller controller = stance_controller(robot, q0, gains, failed);
-  controller.clearance.self_collision = c.self_collision == "on";
   controller.clearance.avoid = c.avoidance == "on";
   // One episode, recorded for reading: its clearances exact even beyond the influence distance
   // (clearance.hpp); the motion is the same with the cull.
