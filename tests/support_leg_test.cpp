@@ -7,7 +7,8 @@
 // leave it; a high target is reached by the arm and the chest alone, a floor target only
 // once the leg has joined. On the point-target and trajectory presets the default gains then meet
 // issue 6's chatter bounds in every point-target episode, where the paper's law (every agent
-// pulls on the target from the start) does not.
+// pulls on the target from the start) does not; round obstacles it chatters less, and a hand
+// stalled on a table top retreats and goes under it.
 #include <jointly/core/controller.hpp>
 #include <jointly/fitness/fitness.hpp>
 
@@ -118,6 +119,53 @@ TEST(SupportLeg, TrajectoryPresetsAreFollowedWithLessChatter) {
     EXPECT_LT(waits.mean.chatter, 0.5 * papers.mean.chatter) << name;
     EXPECT_LT(waits.largest.chatter_worst_joint, papers.largest.chatter_worst_joint) << name;
   }
+}
+
+// Round obstacles the leg waits too: on the 15 preset obstacle tasks every episode is still
+// reached and one is beyond issue 6's bounds, where the paper's law (as every obstacle task ran
+// before) leaves three beyond.
+TEST(SupportLeg, ObstacleTasksAreReachedWithLessChatterThanWithThePapersLaw) {
+  const Robot &waiting = testing::hrp2().robot, &always = testing::hrp2_paper_leg().robot;
+  const auto beyond = [](const EpisodeResult& r) { return r.metrics.chatter > 0.5 || r.metrics.chatter_worst_joint > 3.0; };
+  int beyond_waiting = 0, beyond_with_the_papers_law = 0;
+  for (const char* name : {"hrp2_obstacles_train.json", "hrp2_obstacles_heldout.json"}) {
+    const Scenario scenario = load_scenario(std::string(JOINTLY_CONFIGS) + "/scenarios/" + name);
+    const Evaluator papers(always, scenario, FitnessKind::chatter), waits(waiting, scenario, FitnessKind::chatter);
+    for (const EpisodeSpec& spec : waits.episodes()) {
+      const EpisodeResult r = waits.run(waiting.default_gains, spec), p = papers.run(always.default_gains, spec);
+      EXPECT_EQ(r.outcome, Outcome::reached) << name;
+      EXPECT_EQ(p.outcome, Outcome::reached) << name;
+      beyond_waiting += beyond(r);
+      beyond_with_the_papers_law += beyond(p);
+    }
+  }
+  EXPECT_LE(beyond_waiting, 1);
+  EXPECT_GE(beyond_with_the_papers_law, 3);
+}
+
+// The held-out table task: the arm and the chest alone bring the hand down on the table top,
+// right above its target, and it stalls there; the episode sends it back to where it started
+// (the retreat, episode.hpp), and with the leg joined it goes under the top to the target.
+TEST(SupportLeg, AHandStalledOnATableTopRetreatsAndGoesUnderIt) {
+  Task task = point_task(Vec3(0.3, -0.3, 0.35));
+  const Vec3 top_centre(0.45, -0.3, 0.5), top_half(0.2, 0.25, 0.02);
+  task.obstacles.push_back(box(top_centre, Mat3::Identity(), top_half));
+  EpisodeOptions options;
+  options.record = true;
+  const Episode e = testing::hrp2().run(task, options);
+  ASSERT_EQ(e.outcome, Outcome::reached);
+  EXPECT_EQ(e.detours, 1);
+  const auto first_retreat = std::find_if(e.trace.begin(), e.trace.end(), [](const CycleRecord& r) { return r.detour == 1; });
+  ASSERT_NE(first_retreat, e.trace.end());
+  const Vec3 stalled_at = first_retreat->hand;
+  EXPECT_GT(stalled_at.z(), top_centre.z() + top_half.z());  // on the top
+  EXPECT_GT(stalled_at.x(), top_centre.x() - top_half.x());  // and over it
+  double nearest_start = 1e9;
+  for (auto r = first_retreat; r != e.trace.end() && r->detour == 1; ++r)
+    nearest_start = std::min(nearest_start, (r->hand - e.trace.front().hand).norm());
+  // Back most of the way to where it started (the retreat ends within the switching radius of it,
+  // or when the hand closes on it slower than kDetourPace), then on to the target.
+  EXPECT_LT(nearest_start, 0.2 * (stalled_at - e.trace.front().hand).norm());
 }
 
 }  // namespace

@@ -83,13 +83,13 @@ void narrow_balance_zone(const CycleState& state, bool crawls, SharedState& shar
 }
 
 // Whether the hip carriers pull on the target yet (controller.hpp): from the start unless they
-// wait for a stall, or where the hand is paced by its speed law or steered round obstacles; else
+// wait for a stall, or where the hand is paced by its speed law; else
 // once the hand's speed has averaged below kCarrierStallSpeed over a full window, or it crawls as
 // the balance zone judges it (without it the floor target's hand crawled into a stall detour
 // before the leg joined: 1386 cycles, against 446). The flag never drops within an episode, so
 // that the carriers cannot cycle with the stall they answer.
 void let_carriers_reach(const Controller& controller, const CycleState& state, bool crawls, SharedState& shared) {
-  const bool from_start = !controller.carriers_wait_for_stall || state.speed.active || !state.clearance.obstacles.empty();
+  const bool from_start = !controller.carriers_wait_for_stall || state.speed.active;
   const bool stalled = shared.hand_speed_samples >= kApproachCycles && shared.hand_speed_average < kCarrierStallSpeed;
   if (from_start || stalled || crawls) shared.carriers_reach = true;
 }

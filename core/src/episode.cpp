@@ -110,9 +110,11 @@ Episode run_episode(const Model& model, const Controller& controller, const Eige
   state.speed.active = task.speed.shape != SpeedProfile::Shape::none;
   state.speed.mode = task.speed.mode;
   const bool detours_allowed = task.obstacles.empty() && !state.speed.active;
+  const bool may_retreat = !task.obstacles.empty() && !state.speed.active;  // episode.hpp
+  const Vec3 start_hand = world_point(model, state.kinematics, controller.hand);
   // The hand's path, which a minimum-jerk profile spreads over its duration: to the first
   // waypoint, then through the others.
-  const double speed_path = (world_point(model, state.kinematics, controller.hand) - task.waypoints[0]).norm() + beyond[0];
+  const double speed_path = (start_hand - task.waypoints[0]).norm() + beyond[0];
   e.min_support_margin = std::numeric_limits<double>::infinity();
   // What the stall detector watches: the distance to the detour during one, else the distance
   // still to go; and its window, where it started and that distance then.
@@ -176,6 +178,10 @@ Episode run_episode(const Model& model, const Controller& controller, const Eige
         head_for(path.attractor(task, active, shared.hand, lead));
       } else if (detour_left && slow) {
         detour = task.waypoints[active] + controller.stall_detours[e.detours++];
+        head_for(*detour);
+      } else if (may_retreat && active == last && e.detours == 0 && progress < options.stall_progress) {
+        detour = start_hand;
+        ++e.detours;
         head_for(*detour);
       } else if (progress < options.stall_progress) {
         e.outcome = Outcome::stalled;

@@ -40,7 +40,7 @@ struct CycleRecord {
   double com_distance = 0;
   double support_margin = 0;  // D1
   int waypoint = 0;           // the active waypoint: the task's first not yet passed
-  int detour = 0;             // the stall detour the hand is sent to instead (1: the first), 0: none
+  int detour = 0;             // the stall detour the hand is sent to instead (1: the first, or the retreat), 0: none
   double hand_speed = 0;      // m/s, over the step before this cycle
   // Under speed control: the desired speed for this cycle's step and the coefficients it is
   // taken with (K_s,i; in central mode all equal K_s). Empty without speed control.
@@ -65,7 +65,7 @@ struct Episode {
   double min_support_margin = 0;  // m, smallest D1 seen (0 without a support polygon)
   int vetoed_cycles = 0;          // cycles in which a held leg could not follow the whole step
   int speed_saturated_cycles = 0; // under speed control: cycles in which the desired speed was out of reach
-  int detours = 0;                // stall detours taken (Controller::stall_detours)
+  int detours = 0;                // stall detours taken (Controller::stall_detours), or the retreat
   // m, the smallest clearance seen to an obstacle and between the robot's own bodies (infinity:
   // nothing measured). Below 0 the episode ends as collided, a failure like fell.
   double min_clearance_obstacles = std::numeric_limits<double>::infinity();
@@ -86,7 +86,12 @@ using CycleObserver = std::function<void(const CycleState&)>;
 // target. A stall with no detour left, or short of an earlier waypoint (a detour would leave the
 // path the task asks for), ends the episode; a task with obstacles or a speed profile takes none
 // (there a slow hand is slowed on purpose, and a detour could take it round the wrong side of an
-// obstacle). The agents see only another shared target,
+// obstacle). Instead, a task with obstacles and no speed profile that stalls short of its last
+// waypoint retreats, once: the hand is sent back to where it started, as to a detour, and then to
+// the target again, by then with the support leg pulling too (controller.hpp,
+// kCarrierStallSpeed). A hand that came down on a table top above its target (the arm alone
+// reaches no lower) so comes back and goes under it; Episode::detours counts the retreat. The
+// agents see only another shared target,
 // as when a waypoint is passed: none of them reads more. The agents keep clear of the task's
 // obstacles (and of their own bodies where the controller has self-collision pairs), at the
 // task's speed profile (a minimum-jerk profile spreads the path from the start hand through the
