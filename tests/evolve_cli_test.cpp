@@ -2,6 +2,8 @@
 // alpha.json round trip, and every config error named.
 #include "support/cli_fixture.hpp"
 
+#include <jointly/core/controller.hpp>
+
 #include <nlohmann/json.hpp>
 
 namespace jointly {
@@ -136,7 +138,7 @@ TEST_F(Evolve, CompareKeepsTheBodiesApartWhenAskedAsReachDoes) {
   auto reached_time = [&](const std::string& self) {
     const CliResult r = run("reach --target 0.2 -0.05 0.1 --json --self-collision " + self);
     EXPECT_EQ(r.status, 0) << r.err;
-    return nlohmann::json::parse(r.out)["cycles"].get<int>() * 0.005;
+    return nlohmann::json::parse(r.out)["cycles"].get<int>() * Controller{}.period;
   };
   EXPECT_NEAR(compared_time("on"), reached_time("on"), 1e-9);
   EXPECT_NEAR(compared_time("off"), reached_time("off"), 1e-9);

@@ -104,8 +104,8 @@ inline constexpr double kNarrowestBalanceZone = 0.1;
 // reversed (README, "Smooth motion"); the arm and the chest reach most targets alone, and the
 // support leg joins for the ones they cannot. Round obstacles too: on 24 sampled obstacle tasks,
 // 13 are within the chatter bounds with the leg waiting, 5 with it leaning from the start; the
-// one task that then stalls (a hand under a table top comes down on top of it) is taken by the
-// retreat of run_episode (episode.hpp).
+// one task that then stalls (its target under a table top, the hand comes down on the top) is
+// taken by the retreat of run_episode (episode.hpp).
 inline constexpr double kCarrierStallSpeed = 0.02;  // m/s
 
 // Eq. 4 for every agent that is neither locked nor in a held leg, multiplied by the agent's speed
