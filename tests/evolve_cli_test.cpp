@@ -174,6 +174,8 @@ TEST_F(Evolve, ConfigErrorsNameTheirKey) {
   rejected(R"({)" + scenario + R"(, "fitness": "time", "support_leg": "sometimes"})", {"support_leg", "sometimes"});
   rejected(R"({)" + scenario + R"(, "fitness": "time", "turn_demand": -0.01})", {"turn_demand", "-0.01"});
   rejected(R"({)" + scenario + R"(, "fitness": "time", "turn_demand": "firm"})", {"turn_demand", "number"});
+  rejected(R"({)" + scenario + R"(, "fitness": "time", "self_collision": "yes"})", {"self_collision", "yes"});
+  rejected(R"({)" + scenario + R"(, "fitness": "time", "self_collision": true})", {"self_collision"});
 }
 
 TEST_F(Evolve, TheSupportLegKeyReachesTheEpisodes) {
@@ -205,6 +207,28 @@ TEST_F(Evolve, TheTurnDemandKeyReachesTheEpisodes) {
   const double profile = chatter_with("profile", "");
   EXPECT_EQ(chatter_with("same", R"(, "turn_demand": 0.05)"), profile);
   EXPECT_GT(chatter_with("at_once", R"(, "turn_demand": 0)"), 1.1 * profile);
+}
+
+TEST_F(Evolve, TheSelfCollisionKeyRunsTheEpisodesAsReachDoes) {
+  // By the right shin, (0.2, -0.05, 0.1), the bodies come near each other. The run's champion,
+  // replayed by reach with the same switch, must take the time the run scored it with; and
+  // keeping the bodies apart must take longer there.
+  auto run_and_replay = [&](const std::string& name, const std::string& key, const std::string& reach_switch) {
+    const std::string config = file(name + ".json", R"({
+      "robot": "hrp2", "scenario": {"targets": [[0.2, -0.05, 0.1]], "max_cycles": 4000}, "fitness": "time",
+      "population": 2, "generations": 0)" + key + "}");
+    const auto alpha = nlohmann::json::parse(evolve(config, name));
+    EXPECT_EQ(alpha["fitness"]["reached"], 1) << name;
+    const CliResult r = run("reach --target 0.2 -0.05 0.1 --json --alpha " + (dir / name / "alpha.json").string() +
+                            " --self-collision " + reach_switch);
+    EXPECT_EQ(r.status, 0) << r.err;
+    const double replayed = nlohmann::json::parse(r.out)["cycles"].get<int>() * Controller{}.period;
+    EXPECT_NEAR(alpha["fitness"]["value"].get<double>(), replayed, 1e-9) << name;
+    return replayed;
+  };
+  const double off = run_and_replay("sc_none", "", "off");
+  EXPECT_EQ(run_and_replay("sc_off", R"(, "self_collision": "off")", "off"), off);
+  EXPECT_GT(run_and_replay("sc_on", R"(, "self_collision": "on")", "on"), off + 0.05);
 }
 
 }  // namespace

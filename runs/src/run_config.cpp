@@ -61,6 +61,13 @@ void read_optimizer(const Json& o, const std::string& where, RunConfig& c) {
 
 namespace {
 
+// "on" or "off", as the commands' own switches spell it.
+bool switched_on(const Json& value, const std::string& where) {
+  const std::string state = text(value, where);
+  if (state != "on" && state != "off") throw InputError(where + ": '" + state + "' is neither \"on\" nor \"off\"");
+  return state == "on";
+}
+
 void read_chatter_bounds(const Json& b, const std::string& where, ChatterBounds& bounds) {
   require_object(b, where, {"mean", "worst_joint"});
   if (b.contains("mean")) bounds.mean = number_within(b["mean"], key_path(where, "mean"), kMinChatterBound, kMaxChatterBound);
@@ -115,7 +122,7 @@ void choose_nsga2(const Json& json, const std::string& where, RunConfig& c) {
 RunConfig parse_run_config(const Json& json, const std::string& where, const std::string& dir) {
   require_object(json, where, {"robot", "profile", "scenario", "fitness", "optimizer", "population", "generations",
                                "gene_bounds", "seed", "threads", "output", "checkpoint_every", "heldout_every",
-                               "migration", "chatter_bounds", "support_leg", "turn_demand"});
+                               "migration", "chatter_bounds", "support_leg", "turn_demand", "self_collision"});
   RunConfig c;
   c.source = json;
   if (json.contains("robot")) c.robot = robot_relative_to(dir, text(json["robot"], key_path(where, "robot")));
@@ -145,6 +152,7 @@ RunConfig parse_run_config(const Json& json, const std::string& where, const std
   if (json.contains("support_leg")) c.carriers_wait_for_stall = support_leg_waits(json["support_leg"], key_path(where, "support_leg"));
   if (json.contains("turn_demand"))
     c.turn_demand = number_within(json["turn_demand"], key_path(where, "turn_demand"), 0, kMaxTurnDemand);
+  if (json.contains("self_collision")) c.self_collision = switched_on(json["self_collision"], key_path(where, "self_collision"));
   if (c.migration.count > c.ga.population)
     throw InputError(key_path(where, "migration.count") + ": " + std::to_string(c.migration.count) +
                      " migrants from a population of " + std::to_string(c.ga.population));
@@ -202,6 +210,7 @@ Robot load_robot(const RunConfig& c) {
   Robot robot = load_robot(c.robot, c.profile.empty() ? std::nullopt : std::optional(c.profile));
   if (c.carriers_wait_for_stall) robot.carriers_wait_for_stall = *c.carriers_wait_for_stall;
   if (c.turn_demand) robot.turn_demand = *c.turn_demand;
+  robot.self_collision = c.self_collision;
   return robot;
 }
 
