@@ -66,9 +66,9 @@ std::vector<std::array<int, 2>> self_collision_pairs(const Model& model, const D
 
 struct ClearanceOptions {
   // false: the self-collision pairs are neither measured nor avoided. Off unless asked for (reach
-  // asks by default): with it, targets within a few centimetres of the body (by the toes, between
-  // the knees) stall short where they were reached before, and evolve's and compare's episodes
-  // would no longer be those their figures were measured on.
+  // by default, a run config's "self_collision", compare's --self-collision): with it, targets
+  // within a few centimetres of the body (by the toes, between the knees) stall short where they
+  // were reached before, and runs and comparisons made before it would read differently.
   bool self_collision = false;
   bool avoid = true;           // false: clearances are measured, not acted on (the straight reach)
   double influence = 0.06;  // m: a pair nearer than this repels

@@ -72,7 +72,8 @@ struct Robot {
   bool carriers_wait_for_stall = false;  // Controller::carriers_wait_for_stall
   double turn_demand = kTurnDemand;      // Controller::turn_demand
   // ClearanceOptions::self_collision of the stance's controllers: off unless a command asks for
-  // it (reach by default, compare with --self-collision on).
+  // it (reach by default, compare with --self-collision on, evolve and study where the run config
+  // says "self_collision": "on").
   bool self_collision = false;
   std::vector<std::string> warnings;  // one line each, for the user (a skipped mesh shape)
 };
