@@ -27,6 +27,12 @@ class Evolve : public testing::CliFixture {
     EXPECT_EQ(r.status, 0) << r.err;
     return slurp(dir / out / "alpha.json");
   }
+  // The simulated time of `reach <args> --json` to its end (s).
+  double reach_time(const std::string& args) const {
+    const CliResult r = run("reach " + args + " --json");
+    EXPECT_EQ(r.status, 0) << r.err;
+    return nlohmann::json::parse(r.out)["cycles"].get<int>() * Controller{}.period;
+  }
 };
 
 TEST_F(Evolve, OneAndTwoThreadsGiveTheSameBytes) {
@@ -135,11 +141,7 @@ TEST_F(Evolve, CompareKeepsTheBodiesApartWhenAskedAsReachDoes) {
     EXPECT_EQ(r.status, 0) << r.err;
     return nlohmann::json::parse(slurp(out))["rows"][0]["largest_metrics"]["time_s"].get<double>();
   };
-  auto reached_time = [&](const std::string& self) {
-    const CliResult r = run("reach --target 0.2 -0.05 0.1 --json --self-collision " + self);
-    EXPECT_EQ(r.status, 0) << r.err;
-    return nlohmann::json::parse(r.out)["cycles"].get<int>() * Controller{}.period;
-  };
+  auto reached_time = [&](const std::string& self) { return reach_time("--target 0.2 -0.05 0.1 --self-collision " + self); };
   EXPECT_NEAR(compared_time("on"), reached_time("on"), 1e-9);
   EXPECT_NEAR(compared_time("off"), reached_time("off"), 1e-9);
   EXPECT_GT(compared_time("on"), compared_time("off") + 0.1);
@@ -219,10 +221,8 @@ TEST_F(Evolve, TheSelfCollisionKeyRunsTheEpisodesAsReachDoes) {
       "population": 2, "generations": 0)" + key + "}");
     const auto alpha = nlohmann::json::parse(evolve(config, name));
     EXPECT_EQ(alpha["fitness"]["reached"], 1) << name;
-    const CliResult r = run("reach --target 0.2 -0.05 0.1 --json --alpha " + (dir / name / "alpha.json").string() +
-                            " --self-collision " + reach_switch);
-    EXPECT_EQ(r.status, 0) << r.err;
-    const double replayed = nlohmann::json::parse(r.out)["cycles"].get<int>() * Controller{}.period;
+    const double replayed = reach_time("--target 0.2 -0.05 0.1 --alpha " + (dir / name / "alpha.json").string() +
+                                       " --self-collision " + reach_switch);
     EXPECT_NEAR(alpha["fitness"]["value"].get<double>(), replayed, 1e-9) << name;
     return replayed;
   };

@@ -60,12 +60,7 @@ SampleSpec read_sample(const Json& json, const std::string& where) {
       for (std::size_t k = 0; k < pool.size(); ++k) s.pool.push_back(text(pool[k], pool_where + "[" + std::to_string(k) + "]"));
     }
   }
-  if (json.contains("resample")) {
-    const std::string at = key_path(where, "resample");
-    const std::string mode = text(json["resample"], at);
-    if (mode != "generation" && mode != "never") throw InputError(at + ": expected \"generation\" or \"never\", got '" + mode + "'");
-    s.per_generation = mode == "generation";
-  }
+  if (json.contains("resample")) s.per_generation = either(json["resample"], key_path(where, "resample"), "generation", "never");
   if (json.contains("box")) {
     const std::string at = key_path(where, "box");
     const Json& box = array(json["box"], at, "[[x, y, z], [x, y, z]]");

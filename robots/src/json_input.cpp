@@ -118,6 +118,13 @@ std::string text(const Json& value, const std::string& where) {
   return value.get<std::string>();
 }
 
+bool either(const Json& value, const std::string& where, std::string_view yes, std::string_view no) {
+  const std::string word = text(value, where);
+  if (word != yes && word != no)
+    throw InputError(where + ": '" + word + "' is neither \"" + std::string(yes) + "\" nor \"" + std::string(no) + "\"");
+  return word == yes;
+}
+
 Vec3 vec3(const Json& value, const std::string& where) {
   if (!value.is_array() || value.size() != 3) throw InputError(where + ": expected [x, y, z], got " + shown(value));
   Vec3 v;

@@ -279,11 +279,7 @@ Robot load_robot(const std::string& robot_name, const std::optional<std::string>
   return robot;
 }
 
-bool support_leg_waits(const Json& value, const std::string& where) {
-  const std::string mode = text(value, where);
-  if (mode != "always" && mode != "on-stall") throw InputError(where + ": '" + mode + "' is neither \"always\" nor \"on-stall\"");
-  return mode == "on-stall";
-}
+bool support_leg_waits(const Json& value, const std::string& where) { return either(value, where, "on-stall", "always"); }
 
 const Eigen::VectorXd& posture(const Robot& robot, const std::string& name, const std::string& where) {
   const auto it = robot.postures.find(name);

@@ -173,7 +173,7 @@ void add_compare_command(CLI::App& app) {
                   "judge on the held-out episodes that `evolve` with this seed judges its champion on");
   cmd->add_option("--out", options->out, "write FILE.json and FILE.csv, both or neither (FILE may end in .json or .csv)");
   cmd->add_option("--self-collision", options->self_collision,
-                  "keep the robot's bodies clear of each other, as reach does by default (off: as evolve does)")
+                  "keep the robot's bodies clear of each other, as reach does by default and the presets train (off: as a run config without \"self_collision\")")
       ->capture_default_str()
       ->check(CLI::IsMember({"on", "off"}));
   cmd->add_option("--threads", options->threads, "evaluation threads")->capture_default_str()->check(integer_from(1, kMaxThreads));

@@ -61,13 +61,6 @@ void read_optimizer(const Json& o, const std::string& where, RunConfig& c) {
 
 namespace {
 
-// "on" or "off", as the commands' own switches spell it.
-bool switched_on(const Json& value, const std::string& where) {
-  const std::string state = text(value, where);
-  if (state != "on" && state != "off") throw InputError(where + ": '" + state + "' is neither \"on\" nor \"off\"");
-  return state == "on";
-}
-
 void read_chatter_bounds(const Json& b, const std::string& where, ChatterBounds& bounds) {
   require_object(b, where, {"mean", "worst_joint"});
   if (b.contains("mean")) bounds.mean = number_within(b["mean"], key_path(where, "mean"), kMinChatterBound, kMaxChatterBound);
@@ -152,7 +145,7 @@ RunConfig parse_run_config(const Json& json, const std::string& where, const std
   if (json.contains("support_leg")) c.carriers_wait_for_stall = support_leg_waits(json["support_leg"], key_path(where, "support_leg"));
   if (json.contains("turn_demand"))
     c.turn_demand = number_within(json["turn_demand"], key_path(where, "turn_demand"), 0, kMaxTurnDemand);
-  if (json.contains("self_collision")) c.self_collision = switched_on(json["self_collision"], key_path(where, "self_collision"));
+  if (json.contains("self_collision")) c.self_collision = either(json["self_collision"], key_path(where, "self_collision"), "on", "off");
   if (c.migration.count > c.ga.population)
     throw InputError(key_path(where, "migration.count") + ": " + std::to_string(c.migration.count) +
                      " migrants from a population of " + std::to_string(c.ga.population));

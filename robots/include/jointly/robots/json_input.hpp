@@ -57,6 +57,8 @@ const Json& array(const Json& value, const std::string& where, std::string_view 
 double finite_number(const Json& value, const std::string& where);
 double number_within(const Json& value, const std::string& where, double low, double high);
 std::string text(const Json& value, const std::string& where);
+// A switch spelt as one of two words: true for `yes`, false for `no`, anything else refused.
+bool either(const Json& value, const std::string& where, std::string_view yes, std::string_view no);
 Vec3 vec3(const Json& value, const std::string& where);  // a point: each coordinate within +-kMaxLength
 Json points_json(const std::vector<Vec3>& points);       // [[x, y, z], ...], what vec3 reads back
 // [low, high], low < high, both within [minimum, maximum].
