@@ -169,11 +169,10 @@ TEST(Chatter, DampingTheWholeStepCalmsObstacleTrajectoryAndSpeedScenarios) {
   // trajectory ones and 0.65 / 2.11 on the speed ones, and a worst joint of up to 110, 73 and 90
   // reversals a second. Damping the whole step: measured 1.41 / 1.62, 3.39 / 5.38, 0.25 / 0.17,
   // and worst joints up to 24.3, 43.6 and 9.3. The bounds below leave a margin over those, well
-  // under the old figures; every episode still ends as it did, but for the held-out speed
-  // scenario's low target, now reached (see below). Since the hold's fallbacks move the upper body
-  // once a cycle and the legs try the agents' step before the veto, the training speed scenario's
-  // largest worst joint reads 13.2 (9.3 before): its low target with RARM_JOINT3 locked, missed
-  // either way, which crawls at the edge of a stall where the last bits decide.
+  // under the old figures; every episode still ends as it did, or is now reached. The speed
+  // scenarios' low targets, which crawled at the edge of a stall (a worst joint of up to 13.2),
+  // are reached within the issue's bounds since the distributed speed law scales the hand's
+  // motion as a whole (the next test holds every speed episode to them).
   struct Bound {
     const char* scenario;
     int reached;  // as many as before the whole step was damped, or more
@@ -182,7 +181,7 @@ TEST(Chatter, DampingTheWholeStepCalmsObstacleTrajectoryAndSpeedScenarios) {
   const auto& h = testing::hrp2();
   for (const Bound& b : {Bound{"hrp2_obstacles_train.json", 7, 1.8, 30.0}, Bound{"hrp2_obstacles_heldout.json", 8, 2.0, 22.0},
                          Bound{"hrp2_trajectory_train.json", 10, 4.0, 28.0}, Bound{"hrp2_trajectory_heldout.json", 10, 6.0, 55.0},
-                         Bound{"hrp2_speed_train.json", 6, 0.5, 16.0}, Bound{"hrp2_speed_heldout.json", 7, 0.5, 4.0}}) {
+                         Bound{"hrp2_speed_train.json", 8, 0.5, 4.0}, Bound{"hrp2_speed_heldout.json", 8, 0.5, 4.0}}) {
     const Evaluator evaluator(h.robot, load_scenario(std::string(JOINTLY_CONFIGS) + "/scenarios/" + b.scenario), FitnessKind::chatter);
     const Evaluation e = evaluator.evaluate(h.robot.default_gains);
     EXPECT_GE(e.reached, b.reached) << b.scenario;
@@ -192,29 +191,28 @@ TEST(Chatter, DampingTheWholeStepCalmsObstacleTrajectoryAndSpeedScenarios) {
   }
 }
 
-TEST(Chatter, SpeedControlledEpisodesReachedWithoutACrawlMeetTheIssuesBounds) {
-  // Issue 6's goal, chatter <= 0.5 and <= 3 on the worst joint, holds in every episode of both
-  // speed scenarios that is reached within kPromptly seconds: 12 of 16. The others are the lowest
-  // targets, (0.25, -0.15, 0.05) with and without RARM_JOINT3 and (0.2, -0.3, 0.1) with and
-  // without CHEST_JOINT0 locked. Their hands stall far from the target while the speed law drives
-  // the arm's K_s,i to their bound, and crawl on for 10 s or more; there the outcome turns on the
-  // last bits. (0.2, -0.3, 0.1) without a failure was reached after 2257 cycles at 0.496 and 2.3,
-  // and since the agents' messages are summed in world coordinates after 2862 cycles at 0.78 and
-  // 3.1: those are issue 6's open misses, not a bound this test can hold.
-  constexpr double kPromptly = 5;  // s: the prompt ones take 1.7-4 s at their speeds
+TEST(Chatter, EverySpeedControlledEpisodeIsReachedWithinTheIssuesBounds) {
+  // Issue 6's goal, chatter <= 0.5 and <= 3 on the worst joint, on every episode of both speed
+  // scenarios with the default gains: 16 episodes under the distributed law. The lowest targets,
+  // (0.25, -0.15, 0.05) and (0.2, -0.3, 0.1), used to crawl for 10 s or more, or stall, while the
+  // agents' coefficients drifted apart (speed.hpp: the law that left the holding agents alone).
   const auto& h = testing::hrp2();
-  int prompt = 0;
+  int episodes = 0;
   for (const char* name : {"hrp2_speed_train.json", "hrp2_speed_heldout.json"}) {
     const Evaluator evaluator(h.robot, load_scenario(std::string(JOINTLY_CONFIGS) + "/scenarios/" + name), FitnessKind::chatter);
     for (const EpisodeSpec& spec : evaluator.episodes()) {
       const EpisodeResult r = evaluator.run(h.robot.default_gains, spec);
-      if (r.outcome != Outcome::reached || r.metrics.time > kPromptly) continue;
-      ++prompt;
-      EXPECT_LE(r.metrics.chatter, 0.5) << name;
-      EXPECT_LE(r.metrics.chatter_worst_joint, 3.0) << name;
+      const Vec3& target = spec.task.waypoints.back();
+      const std::string what = std::string(name) + " towards (" + std::to_string(target.x()) + ", " +
+                               std::to_string(target.y()) + ", " + std::to_string(target.z()) + "), " +
+                               std::to_string(spec.failed.size()) + " failed";
+      ++episodes;
+      EXPECT_EQ(r.outcome, Outcome::reached) << what;
+      EXPECT_LE(r.metrics.chatter, 0.5) << what;
+      EXPECT_LE(r.metrics.chatter_worst_joint, 3.0) << what;
     }
   }
-  EXPECT_GE(prompt, 12);
+  EXPECT_EQ(episodes, 16);
 }
 
 }  // namespace

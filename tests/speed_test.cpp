@@ -71,12 +71,12 @@ TEST(CommandedSpeed, AfterAMinimumJerkScheduleALateHandClosesTheRest) {
 
 // The floor target's hand path curves well away from the straight line the schedule is laid
 // along, so the hand is late at T; it used to be told to stop there and stalled 0.11 to 0.24 m
-// short. Also a chest-height target, late in distributed mode.
+// short. Also a target beside the hip, late in distributed mode.
 TEST(CommandedSpeed, ALateHandReachesAfterItsMinimumJerkSchedule) {
   struct Case { Vec3 target; double duration; SpeedProfile::Mode mode; };
   for (const Case& c : {Case{{0.25, -0.15, 0.05}, 1.0, SpeedProfile::Mode::central},
                         Case{{0.25, -0.15, 0.05}, 4.0, SpeedProfile::Mode::central},
-                        Case{{0.3, -0.3, 0.8}, 1.0, SpeedProfile::Mode::distributed}}) {
+                        Case{{0.3, -0.45, 0.35}, 1.0, SpeedProfile::Mode::distributed}}) {
     SpeedProfile p;
     p.shape = SpeedProfile::Shape::minimum_jerk;
     p.mode = c.mode;

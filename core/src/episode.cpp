@@ -139,6 +139,7 @@ Episode run_episode(const Model& model, const Controller& controller, const Eige
       head_for(path.attractor(task, active, shared.hand, lead));
     }
     if (state.speed.active) {
+      state.speed.previous_desired = state.speed.desired;
       state.speed.desired = commanded_speed(task.speed, e.cycles * controller.period, speed_path,
                                             to_waypoint() + beyond[active]);
       adapt_speed(controller, state);

@@ -8,10 +8,10 @@ namespace jointly {
 namespace {
 
 // The laws' rates (see speed.hpp): the share of eq. 6's log correction taken per cycle, and the
-// share of the hand's speed from which a distributed agent takes the whole of it.
+// share of the hand's speed, either way, from which a distributed agent takes the whole of it.
 constexpr double kCentralDamping = 1;
 constexpr double kDistributedRate = 1;
-constexpr double kFullShare = 0.05;
+constexpr double kFullShare = 0.15;
 
 // Below this a speed (m/s) is treated as zero: the hand does not move, or is not wanted to.
 constexpr double kStill = 1e-9;
@@ -27,6 +27,12 @@ double log_speed_ratio(double measured, double desired) {
 double scaled_gain(double gain, double log_step) {
   const double bound = std::log(kMaxSpeedGainStep);
   return std::clamp(gain * std::exp(std::clamp(log_step, -bound, bound)), kMinSpeedGain, kMaxSpeedGain);
+}
+
+// The distributed law's log step for an agent of weight min(|w_i| / kFullShare, 1) (speed.hpp):
+// the schedule's own change in full, the error of the last step in proportion to the weight.
+double distributed_log_step(double log_ratio, double log_schedule, double weight) {
+  return log_schedule + kDistributedRate * weight * (log_ratio - log_schedule);
 }
 
 }  // namespace
@@ -82,6 +88,7 @@ SpeedData make_speed_data(const Model& model) {
   return {false,
           SpeedProfile::Mode::central,
           0,
+          0,
           Eigen::VectorXd::Ones(model.size()),
           Eigen::VectorXd::Zero(model.size()),
           std::vector<Vec3>(n, Vec3::Zero()),
@@ -94,13 +101,17 @@ double speed_share(const Vec3& hand_velocity, const Vec3& contribution, double p
   return speed < kStill ? 0.0 : hand_velocity.dot(contribution) / (speed * period);
 }
 
-SpeedSignal speed_signal(const Vec3& hand_velocity, double desired, double period, SpeedProfile::Mode mode) {
+SpeedSignal speed_signal(const Vec3& hand_velocity, double desired, double previous_desired, double period,
+                         SpeedProfile::Mode mode) {
   const double measured = hand_velocity.norm();
   const double log_ratio = log_speed_ratio(measured, desired);
+  const double log_schedule =
+      desired < kStill || previous_desired < kStill ? 0.0 : log_speed_ratio(previous_desired, desired);
   return {measured,
           measured < kStill ? Vec3::Zero() : Vec3(hand_velocity / (measured * measured * period)),
           log_ratio,
-          mode == SpeedProfile::Mode::distributed ? scaled_gain(1, kDistributedRate * log_ratio) : 1.0};
+          log_schedule,
+          mode == SpeedProfile::Mode::distributed ? scaled_gain(1, distributed_log_step(log_ratio, log_schedule, 1)) : 1.0};
 }
 
 double central_speed_gain(double gain, const SpeedSignal& signal, bool may_raise) {
@@ -109,14 +120,17 @@ double central_speed_gain(double gain, const SpeedSignal& signal, bool may_raise
 }
 
 double agent_speed_gain(double gain, const Vec3& contribution, bool limited, const SpeedSignal& signal) {
-  // No direction when the hand does not move: no agent can tell its share.
-  const double weight = std::clamp(contribution.dot(signal.per_contribution) / kFullShare, 0.0, 1.0);
+  // No direction when the hand does not move: no agent can tell its share. An agent that holds
+  // the hand back (negative share) scales with the others, so that the hand's motion is scaled
+  // as a whole.
+  const double weight = std::min(std::abs(contribution.dot(signal.per_contribution)) / kFullShare, 1.0);
   if (weight == 0) return gain;
-  if (limited && signal.log_ratio > 0) return std::clamp(gain, kMinSpeedGain, kMaxSpeedGain);
+  if (limited && distributed_log_step(signal.log_ratio, signal.log_schedule, weight) > 0)
+    return std::clamp(gain, kMinSpeedGain, kMaxSpeedGain);
   // The agents that carry a full share all take the same factor, worked out once for all of them
   // rather than by an exp of each one's own.
   if (weight == 1) return std::clamp(gain * signal.full_share_factor, kMinSpeedGain, kMaxSpeedGain);
-  return scaled_gain(gain, kDistributedRate * signal.log_ratio * weight);
+  return scaled_gain(gain, distributed_log_step(signal.log_ratio, signal.log_schedule, weight));
 }
 
 bool hand_can_speed_up(const SpeedData& speed, const SpeedSignal& signal) {

@@ -18,29 +18,42 @@
 //                speed and target of tests/speed_test.cpp (RMS error +25 to +55 %): the jitter
 //                comes from the posture (a joint reaching its limit, the held leg's veto), which
 //                a slower law only takes longer to make up for.
-//   distributed  ln K_s,i += kDistributedRate ln(V_des / |v|) clamp(w_i / kFullShare, 0, 1),
-//                w_i = (v / |v|) . c_i / (|v| dt)
+//   distributed  ln K_s,i += ln(V_des / V'_des) + kDistributedRate ln(V'_des / |v|) min(|w_i| / kFullShare, 1),
+//                w_i = (v / |v|) . c_i / (|v| dt), V'_des the desired speed of the last step
 //                Agent i's step, hence its contribution c_i to the hand's displacement, is
 //                proportional to K_s,i, so d|v| / d ln K_s,i = (v / |v|) . c_i / dt: its share of
 //                the hand's speed (the shares of all agents add up to |v|), and w_i is that share
-//                as a fraction of |v|. The law is gradient descent on E = 1/2 (ln |v| - ln V_des)^2
-//                in the ln K_s,i, dE / d ln K_s,i = (ln |v| - ln V_des) w_i, with a diagonal
-//                preconditioner 1 / max(w_i, kFullShare) (positive, so still a descent direction:
-//                dE = -rate sum_i (dE / d ln K_s,i)^2 / max(w_i, kFullShare) <= 0), restricted to
-//                the agents with w_i > 0. In words: an agent that carries at least kFullShare of the
-//                hand's speed applies eq. 6's correction to its own coefficient, one that carries
-//                less applies a part in proportion, and one whose step holds the hand back (w_i <= 0,
-//                typically the COM objective's part) leaves its coefficient alone, so that E is
-//                never lowered by making agents fight each other.
+//                as a fraction of |v|. In words: an agent that takes part in the hand's motion by at
+//                least kFullShare, either way, applies eq. 6's correction to its own coefficient;
+//                one that takes a smaller part applies a part of it in proportion; one that does not
+//                move the hand (c_i = 0: the other arm, the head) leaves its coefficient alone. An
+//                agent whose step holds the hand back (w_i < 0, typically the balance part) scales
+//                with those that carry it, so the hand's motion is scaled as a whole, its target,
+//                balance and clearance parts alike, as central mode scales it. The schedule's own
+//                change V_des / V'_des (a minimum-jerk profile's rise and fall) is no error of the
+//                last step: every agent that moves the hand applies it in full, so the whole motion
+//                follows it at once (18 minimum-jerk episodes, README: mean RMS speed error 58 mm/s
+//                without it, 17 with it).
 //                Why it converges: to first order one update changes ln |v| by
-//                sum_i w_i d ln K_s,i = kDistributedRate ln(V_des / |v|) G,
-//                G = sum_i w_i clamp(w_i / kFullShare, 0, 1), so the log error is multiplied by
-//                1 - kDistributedRate G. With no agent holding the hand back, sum_i w_i = 1 and
-//                G = 1 minus what the agents below kFullShare leave out, in (0, 1]: the error
-//                shrinks every cycle without changing sign, at nearly central mode's rate when a
-//                few agents carry the motion. Agents that hold the hand back (total share N-) make
-//                G up to 1 + N-; with kDistributedRate = 1 the error still shrinks while N- < 1,
-//                the agents that hold the hand back less than the net speed.
+//                sum_i w_i d ln K_s,i = ln(V_des / V'_des) + kDistributedRate ln(V'_des / |v|) G,
+//                G = sum_i w_i min(|w_i| / kFullShare, 1), so the log error against the new V_des
+//                is the last one, ln(V'_des / |v|), times 1 - kDistributedRate G. Since the w_i add
+//                up to 1, 1 - G = sum over the agents with 0 < |w_i| < kFullShare of
+//                w_i (1 - |w_i| / kFullShare), each term at most kFullShare / 4 in size:
+//                |1 - G| <= n kFullShare / 4 for n such agents, whatever their signs. HRP-2's hand
+//                is moved by 15 agents (the support leg, the chest, the arm), so with
+//                kDistributedRate = 1 the error shrinks by at least 44 % a cycle, however much of
+//                the motion the balance part holds back.
+//                Weighting by w_i clamped at 0 instead (gradient descent on
+//                (ln |v| - ln V_des)^2 / 2, the holding agents left alone) made G = 1 + N-, N- the
+//                holding agents' total share: the error grew and flipped sign every cycle once
+//                N- > 1, as on a floor target where the balance part and the target part nearly
+//                cancel; the agents' coefficients then drifted apart, the hips' to the bound, and
+//                the hand stalled. kFullShare = 0.15 was measured best on 60 low targets at 0.05,
+//                0.1 and 0.2 m/s (README, "Hand speed"): 0.05 responds to every cycle's jitter;
+//                0.2 and more respond too slowly where many agents share the motion (G is
+//                1 / (n kFullShare) when n agents carry equal shares below kFullShare), and a
+//                single-cycle dip then takes longer to make up.
 //
 // Both laws are bounded: a coefficient changes by at most a factor kMaxSpeedGainStep per cycle
 // and stays within [kMinSpeedGain, kMaxSpeedGain]. A coefficient is not raised while raising it
@@ -109,6 +122,7 @@ struct SpeedData {
   bool active = false;            // a profile is followed (the gains change)
   SpeedProfile::Mode mode = SpeedProfile::Mode::central;
   double desired = 0;             // m/s: V_des for this cycle's step, handed to every agent like the target
+  double previous_desired = 0;    // m/s: V_des of the last step, the one the measured speed comes from
   Eigen::VectorXd gain;           // K_s,i; in central mode all equal K_s
   Eigen::VectorXd asked;          // agent i's last step as it asked for it, before a held leg's veto
   std::vector<Vec3> contribution; // c_i = dP/dq_i dq_i of agent i's last step (world frame, m)
@@ -133,10 +147,14 @@ struct SpeedSignal {
   double measured = 0;             // |v|, m/s
   Vec3 per_contribution = Vec3::Zero();  // v / (|v|^2 dt); zero when the hand does not move
   double log_ratio = 0;            // ln(V_des / |v|), bounded
+  // ln(V_des / V_des of the last step): the part of log_ratio that is the schedule's own change,
+  // not an error of the last step; 0 from or to a standstill.
+  double log_schedule = 0;
   double full_share_factor = 1;    // distributed mode: the factor on K_s,i of an agent that carries a full share
 };
 
-SpeedSignal speed_signal(const Vec3& hand_velocity, double desired, double period, SpeedProfile::Mode mode);
+SpeedSignal speed_signal(const Vec3& hand_velocity, double desired, double previous_desired, double period,
+                         SpeedProfile::Mode mode);
 
 // Eq. 6 as an update (see the top of this file): K_s after a cycle at hand speed `measured`.
 // `may_raise` false keeps it from growing.
