@@ -213,7 +213,7 @@ void adapt_speed(const Controller& controller, CycleState& state) {
     speed.saturated = false;  // nothing measured yet: the first cycle keeps K_s = 1
     return;
   }
-  const SpeedSignal signal = speed_signal(velocity, speed.desired, speed.previous_desired, controller.period, speed.mode);
+  const SpeedSignal signal = speed_signal(velocity, speed.desired, speed.previous_desired, controller.period);
   speed.saturated = speed_out_of_reach(speed, signal);
   if (speed.mode == SpeedProfile::Mode::central) {
     speed.gain.setConstant(central_speed_gain(speed.gain[0], signal, hand_can_speed_up(speed, signal)));

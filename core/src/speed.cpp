@@ -29,10 +29,14 @@ double scaled_gain(double gain, double log_step) {
   return std::clamp(gain * std::exp(std::clamp(log_step, -bound, bound)), kMinSpeedGain, kMaxSpeedGain);
 }
 
-// The distributed law's log step for an agent of weight min(|w_i| / kFullShare, 1) (speed.hpp):
-// the schedule's own change in full, the error of the last step in proportion to the weight.
-double distributed_log_step(double log_ratio, double log_schedule, double weight) {
-  return log_schedule + kDistributedRate * weight * (log_ratio - log_schedule);
+// exp(x) for |x| <= ln 2 (a coefficient's step, kMaxSpeedGainStep = 2) by its (3,3) Pade
+// approximant: within 8e-7 of it there, increasing, and no library call in the agents' loop
+// (std::exp for each agent that moves the hand took a third of the distributed law's time).
+static_assert(kMaxSpeedGainStep == 2, "exp_within_a_factor_of_two is accurate for steps up to a factor 2");
+double exp_within_a_factor_of_two(double x) {
+  const double x2 = x * x;
+  const double odd = x * (60 + x2), even = 120 + 12 * x2;
+  return (even + odd) / (even - odd);
 }
 
 }  // namespace
@@ -101,8 +105,7 @@ double speed_share(const Vec3& hand_velocity, const Vec3& contribution, double p
   return speed < kStill ? 0.0 : hand_velocity.dot(contribution) / (speed * period);
 }
 
-SpeedSignal speed_signal(const Vec3& hand_velocity, double desired, double previous_desired, double period,
-                         SpeedProfile::Mode mode) {
+SpeedSignal speed_signal(const Vec3& hand_velocity, double desired, double previous_desired, double period) {
   const double measured = hand_velocity.norm();
   const double log_ratio = log_speed_ratio(measured, desired);
   const double log_schedule =
@@ -110,8 +113,7 @@ SpeedSignal speed_signal(const Vec3& hand_velocity, double desired, double previ
   return {measured,
           measured < kStill ? Vec3::Zero() : Vec3(hand_velocity / (measured * measured * period)),
           log_ratio,
-          log_schedule,
-          mode == SpeedProfile::Mode::distributed ? scaled_gain(1, distributed_log_step(log_ratio, log_schedule, 1)) : 1.0};
+          log_schedule};
 }
 
 double central_speed_gain(double gain, const SpeedSignal& signal, bool may_raise) {
@@ -125,12 +127,11 @@ double agent_speed_gain(double gain, const Vec3& contribution, bool limited, con
   // as a whole.
   const double weight = std::min(std::abs(contribution.dot(signal.per_contribution)) / kFullShare, 1.0);
   if (weight == 0) return gain;
-  if (limited && distributed_log_step(signal.log_ratio, signal.log_schedule, weight) > 0)
-    return std::clamp(gain, kMinSpeedGain, kMaxSpeedGain);
-  // The agents that carry a full share all take the same factor, worked out once for all of them
-  // rather than by an exp of each one's own.
-  if (weight == 1) return std::clamp(gain * signal.full_share_factor, kMinSpeedGain, kMaxSpeedGain);
-  return scaled_gain(gain, distributed_log_step(signal.log_ratio, signal.log_schedule, weight));
+  const double bound = std::log(kMaxSpeedGainStep);
+  const double log_step = std::clamp(
+      signal.log_schedule + kDistributedRate * weight * (signal.log_ratio - signal.log_schedule), -bound, bound);
+  return std::clamp(gain * exp_within_a_factor_of_two(limited ? std::min(log_step, 0.0) : log_step), kMinSpeedGain,
+                    kMaxSpeedGain);
 }
 
 bool hand_can_speed_up(const SpeedData& speed, const SpeedSignal& signal) {

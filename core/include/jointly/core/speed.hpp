@@ -150,11 +150,9 @@ struct SpeedSignal {
   // ln(V_des / V_des of the last step): the part of log_ratio that is the schedule's own change,
   // not an error of the last step; 0 from or to a standstill.
   double log_schedule = 0;
-  double full_share_factor = 1;    // distributed mode: the factor on K_s,i of an agent that carries a full share
 };
 
-SpeedSignal speed_signal(const Vec3& hand_velocity, double desired, double previous_desired, double period,
-                         SpeedProfile::Mode mode);
+SpeedSignal speed_signal(const Vec3& hand_velocity, double desired, double previous_desired, double period);
 
 // Eq. 6 as an update (see the top of this file): K_s after a cycle at hand speed `measured`.
 // `may_raise` false keeps it from growing.
