@@ -1,6 +1,7 @@
 // Hand speed control (core/speed.hpp): the desired profiles against hand-computed values, HRP-2
-// holding constant hand speeds in central and distributed mode, the distributed law's locality
-// and its derivative against finite differences, and saturation where the speed is out of reach.
+// holding constant hand speeds in central and distributed mode, the distributed law's locality,
+// its derivative against finite differences and its first-order convergence, and saturation where
+// the speed is out of reach.
 #include <jointly/core/episode.hpp>
 #include <jointly/core/speed.hpp>
 #include <jointly/fitness/metrics.hpp>
@@ -257,6 +258,46 @@ TEST(DistributedSpeedLaw, ShareIsTheDerivativeOfTheHandSpeedInTheLogOfTheAgentsG
     compared += std::abs(fd) > 0.01 * v.norm();
   }
   EXPECT_GT(compared, 8);
+}
+
+// The first-order hand speed after every agent has updated its coefficient: each agent's part of
+// the speed scales with its own coefficient (speed_share), the shares given as fractions of |v|.
+double speed_after_update(const std::vector<double>& fractions, double speed, double desired) {
+  Vec3 velocity(speed, 0, 0);
+  const SpeedSignal signal = speed_signal(velocity, desired, desired, kPeriod);
+  double after = 0;
+  for (double w : fractions) {
+    const Vec3 contribution(w * speed * kPeriod, 0, 0);  // w = v . c / (|v|^2 dt)
+    after += w * speed * agent_speed_gain(1.0, contribution, false, signal);
+  }
+  return after;
+}
+
+// speed.hpp's convergence argument, on shares where the balance part holds the hand back by more
+// than the net speed (1.5 of it): the law that left the holding agents alone multiplied the log
+// error by 1 - G = -1.5 there (it grew and changed sign); scaling the motion as a whole shrinks
+// it, by at least 1 - n kFullShare / 4 with n agents below a full share, whatever their signs.
+TEST(DistributedSpeedLaw, TheLogSpeedErrorShrinksHoweverMuchTheHandIsHeldBack) {
+  const std::vector<std::vector<double>> cases = {
+      {2.0, 0.5, -1.5},                     // every agent at least a full share: deadbeat
+      {1.8, 0.6, 0.1, -0.05, -1.45},        // two below a full share, one each way
+      {0.1, 0.1, 0.1, 0.1, 0.1, 0.1, 0.1, 0.1, 0.1, 0.1},  // ten equal small shares
+      {3.0, -0.08, -0.12, 0.07, -1.87}};
+  for (const auto& fractions : cases) {
+    double sum = 0;
+    int small = 0;
+    for (double w : fractions) {
+      sum += w;
+      small += std::abs(w) < 0.15;
+    }
+    ASSERT_NEAR(sum, 1.0, 1e-12);
+    for (double speed : {0.08, 0.095, 0.105, 0.12}) {
+      const double before = std::log(0.1 / speed);
+      const double after = std::log(0.1 / speed_after_update(fractions, speed, 0.1));
+      // Beyond first order: ln(1 + x) against x, at most 0.2^2 / 2 relative for these errors.
+      EXPECT_LE(std::abs(after), (small * 0.15 / 4 + 0.02) * std::abs(before)) << fractions.size() << " agents at " << speed;
+    }
+  }
 }
 
 }  // namespace

@@ -41,7 +41,7 @@
 //                up to 1, 1 - G = sum over the agents with 0 < |w_i| < kFullShare of
 //                w_i (1 - |w_i| / kFullShare), each term at most kFullShare / 4 in size:
 //                |1 - G| <= n kFullShare / 4 for n such agents, whatever their signs. HRP-2's hand
-//                is moved by 15 agents (the support leg, the chest, the arm), so with
+//                is moved by at most 15 agents (the support leg, the chest, the arm), so with
 //                kDistributedRate = 1 the error shrinks by at least 44 % a cycle, however much of
 //                the motion the balance part holds back.
 //                Weighting by w_i clamped at 0 instead (gradient descent on
