@@ -300,5 +300,26 @@ TEST(DistributedSpeedLaw, TheLogSpeedErrorShrinksHoweverMuchTheHandIsHeldBack) {
   }
 }
 
+// The last step went at the speed it was asked for, and the schedule now asks for 1.5 times more
+// (a minimum-jerk profile speeding up): no error to share out, so every agent that moves the hand
+// takes the whole factor, whatever its share, and the motion keeps its composition; one that does
+// not move the hand keeps its coefficient. With a 10 % error on top, the error's part is shared.
+TEST(DistributedSpeedLaw, TheSchedulesOwnChangeIsTakenInFullByEveryAgentThatMovesTheHand) {
+  const double asked = 0.1, measured = 0.1, now = 0.15;
+  const Vec3 velocity(measured, 0, 0);
+  const SpeedSignal on_time = speed_signal(velocity, now, asked, kPeriod);
+  for (double w : {-0.6, -0.02, 0.01, 0.05, 0.14, 0.3, 1.2}) {
+    const Vec3 contribution(w * measured * kPeriod, 0, 0);
+    EXPECT_NEAR(agent_speed_gain(0.4, contribution, false, on_time), 0.4 * now / asked, 1e-6) << "share " << w;
+  }
+  EXPECT_EQ(agent_speed_gain(0.4, Vec3::Zero(), false, on_time), 0.4);
+  const SpeedSignal late = speed_signal(Vec3(0.9 * measured, 0, 0), now, asked, kPeriod);
+  const auto factor = [&](double w) {
+    return agent_speed_gain(1.0, Vec3(w * 0.9 * measured * kPeriod, 0, 0), false, late) / (now / asked);
+  };
+  EXPECT_NEAR(factor(0.5), 1 / 0.9, 1e-6);           // a full share: the whole correction
+  EXPECT_NEAR(factor(0.075), std::pow(1 / 0.9, 0.5), 1e-6);  // half a full share: half of it, in the log
+}
+
 }  // namespace
 }  // namespace jointly
