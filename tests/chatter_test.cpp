@@ -11,6 +11,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <string>
 
 namespace jointly {
 namespace {
@@ -140,6 +141,13 @@ TEST(Chatter, ALockedShoulderNoLongerMakesTheBodyOscillate) {
   EXPECT_LT(recorder.metrics().chatter_worst_joint, 25.0);
 }
 
+// What a failing expectation names: the scenario file, the target and how many joints failed.
+std::string episode_name(const char* scenario, const EpisodeSpec& spec) {
+  const Vec3& target = spec.task.target();
+  return std::string(scenario) + " towards (" + std::to_string(target.x()) + ", " + std::to_string(target.y()) + ", " +
+         std::to_string(target.z()) + "), " + std::to_string(spec.failed.size()) + " failed";
+}
+
 TEST(Chatter, DefaultGainsOnThePresetScenarios) {
   // Measured when the damping came in, with the paper's support leg: at most 0.37 and 3.5 on the
   // episodes longer than 1 s, 3.7 and 20 on any (9 of the 26 episodes met the issue's bounds);
@@ -150,8 +158,7 @@ TEST(Chatter, DefaultGainsOnThePresetScenarios) {
     const Evaluator evaluator(h.robot, load_scenario(std::string(JOINTLY_CONFIGS) + "/scenarios/" + name), FitnessKind::chatter);
     for (const EpisodeSpec& spec : evaluator.episodes()) {
       const EpisodeResult r = evaluator.run(h.robot.default_gains, spec);
-      const std::string what = std::string(name) + " towards " + std::to_string(spec.task.target().x()) + " " +
-                               std::to_string(spec.task.target().y()) + " " + std::to_string(spec.task.target().z());
+      const std::string what = episode_name(name, spec);
       EXPECT_EQ(r.outcome, Outcome::reached) << what;
       const bool long_episode = r.metrics.time > 1.0;
       EXPECT_LE(r.metrics.chatter, long_episode ? 0.5 : 4.0) << what;
@@ -202,10 +209,7 @@ TEST(Chatter, EverySpeedControlledEpisodeIsReachedWithinTheIssuesBounds) {
     const Evaluator evaluator(h.robot, load_scenario(std::string(JOINTLY_CONFIGS) + "/scenarios/" + name), FitnessKind::chatter);
     for (const EpisodeSpec& spec : evaluator.episodes()) {
       const EpisodeResult r = evaluator.run(h.robot.default_gains, spec);
-      const Vec3& target = spec.task.waypoints.back();
-      const std::string what = std::string(name) + " towards (" + std::to_string(target.x()) + ", " +
-                               std::to_string(target.y()) + ", " + std::to_string(target.z()) + "), " +
-                               std::to_string(spec.failed.size()) + " failed";
+      const std::string what = episode_name(name, spec);
       ++episodes;
       EXPECT_EQ(r.outcome, Outcome::reached) << what;
       EXPECT_LE(r.metrics.chatter, 0.5) << what;
