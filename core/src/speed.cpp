@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numbers>
 
 namespace jointly {
 namespace {
@@ -23,16 +24,18 @@ double log_speed_ratio(double measured, double desired) {
   return std::clamp(std::log(std::max(desired, kStill) / std::max(measured, kStill)), -bound, bound);
 }
 
+// The largest change of a coefficient's log in a cycle, ln kMaxSpeedGainStep.
+static_assert(kMaxSpeedGainStep == 2, "kLogMaxStep and exp_within_a_factor_of_two are for a factor 2");
+constexpr double kLogMaxStep = std::numbers::ln2;
+
 // gain x exp(log_step), the step bounded by kMaxSpeedGainStep, the result by the gain's range.
 double scaled_gain(double gain, double log_step) {
-  const double bound = std::log(kMaxSpeedGainStep);
-  return std::clamp(gain * std::exp(std::clamp(log_step, -bound, bound)), kMinSpeedGain, kMaxSpeedGain);
+  return std::clamp(gain * std::exp(std::clamp(log_step, -kLogMaxStep, kLogMaxStep)), kMinSpeedGain, kMaxSpeedGain);
 }
 
-// exp(x) for |x| <= ln 2 (a coefficient's step, kMaxSpeedGainStep = 2) by its (3,3) Pade
-// approximant: within 8e-7 of it there, increasing, and no library call in the agents' loop
-// (std::exp for each agent that moves the hand took a third of the distributed law's time).
-static_assert(kMaxSpeedGainStep == 2, "exp_within_a_factor_of_two is accurate for steps up to a factor 2");
+// exp(x) for |x| <= ln 2 (a coefficient's step) by its (3,3) Pade approximant: within 8e-7 of it
+// there, increasing, and no library call in the agents' loop (std::exp for each agent that moves
+// the hand took a third of the distributed law's time).
 double exp_within_a_factor_of_two(double x) {
   const double x2 = x * x;
   const double odd = x * (60 + x2), even = 120 + 12 * x2;
@@ -127,9 +130,8 @@ double agent_speed_gain(double gain, const Vec3& contribution, bool limited, con
   // as a whole.
   const double weight = std::min(std::abs(contribution.dot(signal.per_contribution)) / kFullShare, 1.0);
   if (weight == 0) return gain;
-  const double bound = std::log(kMaxSpeedGainStep);
-  const double log_step = std::clamp(
-      signal.log_schedule + kDistributedRate * weight * (signal.log_ratio - signal.log_schedule), -bound, bound);
+  const double log_step = std::clamp(signal.log_schedule + kDistributedRate * weight * (signal.log_ratio - signal.log_schedule),
+                                     -kLogMaxStep, kLogMaxStep);
   return std::clamp(gain * exp_within_a_factor_of_two(limited ? std::min(log_step, 0.0) : log_step), kMinSpeedGain,
                     kMaxSpeedGain);
 }
