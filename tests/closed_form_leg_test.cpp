@@ -38,6 +38,29 @@ TEST(ClosedFormLeg, Hrp2sHeldLegHasOne) {
   EXPECT_TRUE(left_hold(c).closed_form.applies);
 }
 
+// Where the held leg is longest (ClosedFormLeg::knee_stretched, the knee's band in ask_carriers):
+// the hip-to-ankle distance from a forward sweep peaks at a knee angle of 0, and HRP-2's knee bends
+// to positive angles (limits -0.035 and 2.62 rad).
+TEST(ClosedFormLeg, Hrp2sHeldKneeIsStretchedAtZeroAndBendsForward) {
+  const Robot& robot = hrp2().robot;
+  const Controller c = hrp2_controller(robot);
+  const HoldModel& hold = left_hold(c);
+  ASSERT_TRUE(hold.closed_form.applies);
+  EXPECT_EQ(hold.closed_form.knee_stretched, 0.0);
+  EXPECT_EQ(hold.closed_form.knee_bend, 1.0);
+  const int hip = hold.leg[0], knee = hold.leg[3], ankle = hold.leg[4];
+  auto hip_to_ankle = [&](double knee_angle) {
+    Eigen::VectorXd q = hrp2().q0;
+    q[knee] = knee_angle;
+    Data d = make_data(robot.model);
+    set_configuration(robot.model, d, q);
+    forward_kinematics(robot.model, d);
+    return (d.world_from_body[hip].translation - d.world_from_body[ankle].translation).norm();
+  };
+  EXPECT_GT(hip_to_ankle(0.0), hip_to_ankle(0.02));
+  EXPECT_GT(hip_to_ankle(0.0), hip_to_ankle(-0.02));
+}
+
 // Each change breaks one of the conditions: the hip's axes no longer meet, the ankle's no longer
 // meet, an axis reversed, the knee's and ankle's offsets no longer parallel, a rotated placement.
 TEST(ClosedFormLeg, OtherLegsHaveNoneAndStillHoldTheirFoot) {

@@ -274,11 +274,15 @@ ClosedFormLeg closed_form_leg(const Model& model, const std::vector<int>& leg, i
   const double along = knee.x() * ankle.x() + knee.z() * ankle.z(), across = knee.z() * ankle.x() - knee.x() * ankle.z();
   if (!(std::abs(across) <= 1e-12 * std::abs(along)) || along == 0) return closed;
   const JointModel& roll = model.joints[leg[1]];
-  constexpr double kQuarterTurn = 1.5707963267948966;
+  constexpr double kQuarterTurn = 1.5707963267948966, kHalfTurn = 2 * kQuarterTurn;
   if (!(roll.lower > -kQuarterTurn && roll.upper < kQuarterTurn)) return closed;
   // Nothing else hangs from the leg: its closure is all that moves its frames.
   if (model.joints[leg[0]].subtree_end != leg[0] + 6) return closed;
-  return {true, knee, ankle, world_pose * sole_offset.inverse()};
+  // |hip - ankle|^2 grows with along * cos(q_knee): longest at 0 where along > 0, at pi otherwise.
+  const double stretched = along > 0 ? 0.0 : kHalfTurn;
+  const JointModel& knee_joint = model.joints[leg[3]];
+  const double bend = 0.5 * (knee_joint.lower + knee_joint.upper) >= stretched ? 1.0 : -1.0;
+  return {true, knee, ankle, world_pose * sole_offset.inverse(), stretched, bend};
 }
 
 HoldModel make_hold(const Model& model, std::string link, int body, const Frame& sole_offset,
@@ -349,16 +353,20 @@ void measure_holds(const Model& model, const Data& data, const Holds& holds, Hol
 
 namespace {
 
-// The leg's wanted motion away from its limits (-kLegLimitRequest dphi/dq_leg, see ask_carriers), and
-// whether any is wanted.
+// The leg's wanted motion away from its limits and its stretched knee (-kLegLimitRequest
+// dphi/dq_leg, see ask_carriers), and whether any is wanted.
 template <int LegCols>
-bool motion_off_limits(const Model& model, const Data& data, const FreeJoints& legs, JointStep<LegCols>& wanted) {
+bool motion_off_limits(const Model& model, const Data& data, const HoldModel& hold, const FreeJoints& legs,
+                       JointStep<LegCols>& wanted) {
   wanted = JointStep<LegCols>::Zero(legs.size);
+  const ClosedFormLeg& closed = hold.closed_form;
   for (int r = 0; r < legs.size; ++r) {
     const JointModel& joint = model.joints[legs.index[r]];
     const double q = data.q[legs.index[r]];
-    wanted[r] = kLegLimitRequest * (std::max(0.0, kLegLimitBand - (q - joint.lower)) -
-                                 std::max(0.0, kLegLimitBand - (joint.upper - q)));
+    double off = std::max(0.0, kLegLimitBand - (q - joint.lower)) - std::max(0.0, kLegLimitBand - (joint.upper - q));
+    if (closed.applies && legs.index[r] == hold.leg[3])
+      off += closed.knee_bend * std::max(0.0, kKneeStretchBand - closed.knee_bend * (q - closed.knee_stretched));
+    wanted[r] = kLegLimitRequest * off;
   }
   return !wanted.isZero(0);
 }
@@ -396,12 +404,12 @@ void ask_carriers(const Model& model, const Data& data, const Holds& holds, cons
     if (hips.size == 0 || legs.size == 0) continue;
     if (fixed_size(legs, hips)) {
       JointStep<kFixed> wanted;
-      if (!motion_off_limits<kFixed>(model, data, legs, wanted)) continue;
+      if (!motion_off_limits<kFixed>(model, data, hold, legs, wanted)) continue;
       const LegLinearization& linear = linearize(model, data, hold, legs, hips, hd.linearizations[k]);
       ask_free_carriers<kFixed, kFixed>(linear.response, wanted, hips, hd.carrier_request);
     } else {
       JointStep<Eigen::Dynamic> wanted;
-      if (!motion_off_limits<Eigen::Dynamic>(model, data, legs, wanted)) continue;
+      if (!motion_off_limits<Eigen::Dynamic>(model, data, hold, legs, wanted)) continue;
       const LegResponse<Eigen::Dynamic, Eigen::Dynamic> response =
           -pseudo_inverse_times(foot_jacobian<Eigen::Dynamic>(model, data, hold, legs),
                                 foot_jacobian<Eigen::Dynamic>(model, data, hold, hips));

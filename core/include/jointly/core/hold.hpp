@@ -36,6 +36,10 @@ struct ClosedFormLeg {
   Vec3 knee = Vec3::Zero();   // the knee joint's placement, in the thigh's frame
   Vec3 ankle = Vec3::Zero();  // the ankle pitch joint's placement, in the shank's frame
   Frame foot_pose;            // where the foot's body is held: world_pose * sole_offset^-1
+  // The knee angle at which the leg is longest (0, or pi where the two offsets point opposite
+  // ways), and the side the knee bends to from there (+1 or -1: the side of the middle of its
+  // range). There the leg's Jacobian loses the hip-to-ankle distance: see ask_carriers.
+  double knee_stretched = 0, knee_bend = 0;
 };
 
 // A foot that stands on the floor besides the root foot, and the leg that holds it there.
@@ -111,16 +115,23 @@ HoldsData make_holds_data(const Model& model);
 // sized on the first call, and the linearizations are due again).
 void measure_holds(const Model& model, const Data& data, const Holds& holds, HoldsData& hd);
 
-// Part of sensing: each leg with a free joint within kLegLimitBand of a limit asks its free hip
-// carriers for the step that turns the hips away from what pins it, the gradient step
-// -kLegLimitRequest R^T dphi/dq_leg on phi = 1/2 sum_r max(0, kLegLimitBand - distance of free
-// leg joint r to its nearest limit)^2, taken through dq_leg = R dq_hip (fit_hip_step). The
-// carriers add it to their own step before they damp it (controller.hpp). Without it the veto
-// only cancels the hips' step into a leg limit, no agent learns of it, and the body bends into a
-// stall with the leg's hip yaw and roll on their limits.
+// Part of sensing: each leg with a free joint within kLegLimitBand of a limit, or a closed-form
+// leg's knee within kKneeStretchBand of its stretched angle, asks its free hip carriers for the
+// step that turns the hips away from what pins it, the gradient step
+// -kLegLimitRequest R^T dphi/dq_leg on
+//   phi = 1/2 sum_r max(0, kLegLimitBand - distance of free leg joint r to its nearest limit)^2
+//       + 1/2 max(0, kKneeStretchBand - knee_bend (q_knee - knee_stretched))^2,
+// taken through dq_leg = R dq_hip (fit_hip_step). The carriers add it to their own step before
+// they damp it (controller.hpp). Without the limit terms the veto only cancels the hips' step into
+// a leg limit, no agent learns of it, and the body bends into a stall with the leg's hip yaw and
+// roll on their limits. Without the knee's term a low target beside the other foot straightens
+// the held knee: at 0.06 rad a hip step of 0.1 mm along the leg turns the knee by 11 mrad, so the
+// agents' smallest back and forth turns the knee and the ankle pitch every two or three cycles
+// (30 a second). Its limit, 0.035 rad past straight, is no help: the band keeps off 0.06 rad.
 // Local like the veto: the leg's own joints, the frame handed down to its hip, and the carriers'
 // columns of the foot's motion.
 inline constexpr double kLegLimitBand = 0.1;      // rad
+inline constexpr double kKneeStretchBand = 0.3;   // rad
 inline constexpr double kLegLimitRequest = 0.05;  // at most 5 mrad of wanted leg motion a cycle
 void ask_carriers(const Model& model, const Data& data, const Holds& holds, const std::vector<char>& locked,
                   HoldsData& hd);
