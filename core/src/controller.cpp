@@ -249,11 +249,15 @@ void step(const Model& model, const Controller& controller, CycleState& state) {
     const double target_part = -target_weight * speed_gain[i] * controller.gains.alpha_target[i] * a.grad_target[i];
     const double com_part = -(1 - gamma) * speed_gain[i] * controller.gains.alpha_com[i] * a.grad_com[i];
     const double clearance_part = -clearance_weight * state.clearance.gradient[i];
-    // The held legs' request to keep off their limits (hold.hpp, ask_carriers), for hip carriers.
-    // Not under hand speed control: there the hips' extra motion is a disturbance of the speed
-    // law (the hand's speed swung between 0.1 and 0.2 m/s every other cycle in a deep squat, with
-    // K_s,i multiplying the request or not), and every motion is the speed law's to pace.
-    const double legs_request = state.speed.active ? 0.0 : state.holds.carrier_request[i];
+    // The held legs' request to keep off their limits (hold.hpp, ask_carriers), for hip carriers,
+    // paced by K_s,i as the objectives are: under speed control every motion is the speed law's to
+    // scale. Left out under speed control before the distributed law scaled the hand's motion as
+    // a whole, it left the held hip yaw on its limit and the closure vetoing in 536 of 905 cycles
+    // (a held-out low target with the chest failed), and central mode missed the chatter bounds on
+    // all 60 low targets at 0.2 m/s. Taken unscaled, it carried the hand at up to 0.56 m/s (0.15
+    // asked) while the held hip yaw ran onto its limit; taken at min(1, K_s,i), as unscaled, it
+    // left a held-out speed episode beyond the chatter bounds.
+    const double legs_request = speed_gain[i] * state.holds.carrier_request[i];
     // An agent asked against its last motion (it may hold its turn, below) keeps its damping as it
     // is: regrown while held, it turned back undamped (a hinge whose gain overshoots turned 41
     // times in 200 cycles, against at most 13 with the damping alone).
