@@ -113,23 +113,10 @@ TEST(LegRequest, TheDefaultGainsKeepTheHeldKneeOffItsStretch) {
   }
 }
 
-// Reversals a second of joint j's steps larger than kChatterStep over an episode (the chatter
-// metric's count, for one joint).
-double reversals_per_second(const Episode& e, int j, double period) {
-  int reversals = 0;
-  double last = 0;
-  for (std::size_t c = 1; c < e.trace.size(); ++c) {
-    const double step = e.trace[c].q[j] - e.trace[c - 1].q[j];
-    if (std::abs(step) <= kChatterStep) continue;
-    reversals += last * step < 0;
-    last = step;
-  }
-  return reversals / ((e.trace.size() - 1) * period);
-}
-
 // The energy preset's champion of seed 1 (tests/data), on its held-out low target with the chest's
 // yaw failed, as `reach` runs it (bodies kept apart): the held knee went down to 0.058 rad, and it
-// and the ankle's pitch turned 30 and 26 times a second. Now 0.9 and 0.6.
+// and the ankle's pitch turned 30 and 26 times a second (chatter 2.21, worst joint 30.4). Now
+// within both of issue 6's bounds: 0.20 and 1.25.
 TEST(LegRequest, AChampionsHeldKneeAndAnkleNoLongerTurnAtItsStretch) {
   Robot robot = load_robot("hrp2");
   robot.self_collision = true;
@@ -139,12 +126,13 @@ TEST(LegRequest, AChampionsHeldKneeAndAnkleNoLongerTurnAtItsStretch) {
   EpisodeOptions options;
   options.max_cycles = 2000;
   options.record = true;
-  const Episode e = run_episode(robot.model, c, q0, point_task(Vec3(0.2, -0.3, 0.1)), options);
+  const Task task = point_task(Vec3(0.2, -0.3, 0.1));
+  MetricsRecorder recorder(robot.model, c.period, task);
+  const Episode e = run_episode(robot.model, c, q0, task, options, [&recorder](const CycleState& s) { recorder.observe(s); });
   EXPECT_EQ(e.outcome, Outcome::reached);
-  const HoldModel& hold = c.holds.feet.front();
-  EXPECT_GT(least_knee_angle(e, hold), kKneeStretchBand - 0.05);
-  EXPECT_LE(reversals_per_second(e, hold.leg[3], c.period), 3.0);
-  EXPECT_LE(reversals_per_second(e, hold.leg[4], c.period), 3.0);
+  EXPECT_GT(least_knee_angle(e, c.holds.feet.front()), kKneeStretchBand - 0.05);
+  EXPECT_LE(recorder.metrics().chatter, 0.5);
+  EXPECT_LE(recorder.metrics().chatter_worst_joint, 3.0);
 }
 
 }  // namespace
