@@ -128,7 +128,8 @@ void measure_holds(const Model& model, const Data& data, const Holds& holds, Hol
 // the held knee: at 0.06 rad a hip step of 0.1 mm along the leg turns the knee by 11 mrad, so the
 // agents' smallest back and forth turns the knee and the ankle pitch every two or three cycles
 // (30 a second). The limit's own band is no help: HRP-2's knee limit lies 0.035 rad past
-// straight, so that band starts at 0.065 rad.
+// straight, so that band starts at 0.065 rad. Only a closed-form leg has the knee's band: its
+// longest posture is known from its geometry; any other leg's is not, and gets none.
 // Local like the veto: the leg's own joints, the frame handed down to its hip, and the carriers'
 // columns of the foot's motion.
 inline constexpr double kLegLimitBand = 0.1;      // rad
