@@ -6,6 +6,10 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
+#include <string>
+#include <vector>
+
 namespace jointly {
 namespace {
 
@@ -146,6 +150,42 @@ TEST_F(Evolve, CompareKeepsTheBodiesApartWhenAskedAsReachDoes) {
   EXPECT_NEAR(compared_time("off"), reached_time("off"), 1e-9);
   EXPECT_GT(compared_time("on"), compared_time("off") + 0.1);
   expect_rejected("compare default --scenario " + scenario + " --self-collision maybe", {"--self-collision", "maybe"});
+}
+
+TEST_F(Evolve, CompareCountsTheEpisodesWithinTheChatterBoundsAsReachMeasuresThem) {
+  // Three targets reached by the default gains, each measured alone by `reach`; bounds set
+  // between their worst joints make compare's count the number of episodes below the cut.
+  const std::vector<std::string> targets = {"0.3 -0.3 0.8", "0.25 -0.15 0.05", "0.35 -0.35 0.55"};
+  std::vector<double> worst;
+  double mean_largest = 0;
+  for (const std::string& t : targets) {
+    const CliResult r = run("reach --target " + t + " --max-cycles 2000 --json");
+    ASSERT_EQ(r.status, 0) << r.err;
+    const auto summary = nlohmann::json::parse(r.out);
+    ASSERT_EQ(summary["outcome"], "reached") << t;
+    worst.push_back(summary["chatter_worst_joint"].get<double>());
+    mean_largest = std::max(mean_largest, summary["chatter"].get<double>());
+  }
+  std::vector<double> sorted = worst;
+  std::sort(sorted.begin(), sorted.end());
+  ASSERT_LT(sorted[0], sorted[1]);  // the cut below falls between two episodes
+  const std::string scenario = file("three.json", R"({"targets": [[0.3, -0.3, 0.8], [0.25, -0.15, 0.05], [0.35, -0.35, 0.55]],
+    "max_cycles": 2000})");
+  auto within = [&](double mean_bound, double worst_bound) {
+    const std::string out = (dir / "bounds.json").string();
+    const CliResult r = run("compare default --scenario " + scenario + " --self-collision on --chatter-bounds " +
+                            std::to_string(mean_bound) + " " + std::to_string(worst_bound) + " --out " + out);
+    EXPECT_EQ(r.status, 0) << r.err;
+    const auto table = nlohmann::json::parse(slurp(out));
+    EXPECT_EQ(table["chatter_bounds"]["worst_joint"].get<double>(), std::stod(std::to_string(worst_bound)));
+    return table["rows"][0]["within_chatter_bounds"].get<int>();
+  };
+  const double loose_mean = mean_largest + 1;
+  EXPECT_EQ(within(loose_mean, 0.5 * (sorted[0] + sorted[1])), 1);
+  EXPECT_EQ(within(loose_mean, sorted[2] + 1), 3);
+  EXPECT_EQ(within(1e-3, sorted[2] + 1), 0);  // every episode turns some joint back: the mean bound counts too
+  expect_rejected("compare default --scenario " + scenario + " --chatter-bounds 0.5", {"--chatter-bounds"});
+  expect_rejected("compare default --scenario " + scenario + " --chatter-bounds 0 3", {"--chatter-bounds", "0"});
 }
 
 TEST_F(Evolve, ConfigErrorsNameTheirKey) {

@@ -1,5 +1,6 @@
 // `jointly compare`: several gain sets under every metric on one scenario (by default the
-// held-out one that no preset trains on), as a table, JSON and CSV.
+// held-out one that no preset trains on), as a table, JSON and CSV, with how many episodes each
+// reached within given chatter bounds (by default the presets': issue 6's goal is every one).
 #include "cli_common.hpp"
 
 #include <jointly/core/error.hpp>
@@ -36,11 +37,13 @@ struct CompareCommand {
   int threads = 2;
   std::optional<std::uint64_t> heldout_seed;
   std::string self_collision = "off";
+  std::vector<double> chatter_bounds = {0.5, 3.0};  // mean, worst joint
 };
 
 struct Row {
   std::string name;
   Evaluation evaluation;
+  int within_bounds = 0;  // episodes reached with their chatter within both bounds
 };
 
 Json row_json(const Row& r) {
@@ -48,6 +51,7 @@ Json row_json(const Row& r) {
   Json j = {{"name", r.name},
             {"episodes", e.episodes},
             {"reached", e.reached},
+            {"within_chatter_bounds", r.within_bounds},
             {"fitness", fitness_by_kind_json(e)},
             {"metrics", metrics_json(e.mean)},
             {"largest_metrics", metrics_json(e.largest)}};
@@ -75,13 +79,13 @@ std::string clearance_mm(double clearance) {
 std::string csv(const std::vector<Row>& rows) {
   std::ostringstream s;
   s.precision(10);
-  s << "name,episodes,reached";
+  s << "name,episodes,reached,within_chatter_bounds";
   for (FitnessKind k : kFitnessKinds) s << ",fitness_" << fitness_name(k);
   s << ",time_s,distance_m,energy_J,smoothness,max_path_deviation_m,mean_path_deviation_m,chatter,chatter_worst_joint,"
        "largest_chatter,largest_chatter_worst_joint,speed_error_mps,collided,min_clearance_m\n";
   for (const Row& r : rows) {
     const Evaluation& e = r.evaluation;
-    s << r.name << ',' << e.episodes << ',' << e.reached;
+    s << r.name << ',' << e.episodes << ',' << e.reached << ',' << r.within_bounds;
     for (double f : e.fitness_by_kind) s << ',' << f;
     s << ',' << e.mean.time << ',' << e.mean.distance << ',' << e.mean.energy << ',' << e.mean.smoothness << ','
       << e.mean.max_path_deviation << ',' << e.mean.mean_path_deviation << ',' << e.mean.chatter << ',' << e.mean.chatter_worst_joint << ',' << e.largest.chatter << ','
@@ -93,7 +97,8 @@ std::string csv(const std::vector<Row>& rows) {
 
 void print_table(const std::string& scenario, const std::vector<Row>& rows) {
   std::cout << "scenario " << scenario << " (fitness: lower is better; a miss costs " << kMissPenalty << ")\n";
-  std::cout << std::left << std::setw(28) << "gains" << std::right << std::setw(9) << "reached" << std::setw(12)
+  std::cout << std::left << std::setw(28) << "gains" << std::right << std::setw(9) << "reached" << std::setw(11)
+            << "in bounds" << std::setw(12)
             << "f_time" << std::setw(12) << "f_dist" << std::setw(12) << "f_energy" << std::setw(9) << "time s"
             << std::setw(9) << "dist m" << std::setw(10) << "energy J" << std::setw(12) << "jerk^2" << std::setw(10)
             << "dev mm" << std::setw(10) << "chatter" << std::setw(12) << "worst jt" << std::setw(12) << "v err mm/s"
@@ -101,7 +106,8 @@ void print_table(const std::string& scenario, const std::vector<Row>& rows) {
   for (const Row& r : rows) {
     const Evaluation& e = r.evaluation;
     std::cout << std::left << std::setw(28) << r.name << std::right << std::setw(6) << e.reached << "/" << std::setw(2)
-              << std::left << e.episodes << std::right << std::setprecision(4) << std::setw(12) << e.fitness_by_kind[0]
+              << std::left << e.episodes << std::right << std::setw(11) << r.within_bounds << std::setprecision(4)
+              << std::setw(12) << e.fitness_by_kind[0]
               << std::setw(12) << e.fitness_by_kind[1] << std::setw(12) << e.fitness_by_kind[2] << std::fixed
               << std::setprecision(2) << std::setw(9) << e.mean.time << std::setw(9) << e.mean.distance
               << std::setw(10) << e.mean.energy << std::scientific << std::setprecision(2) << std::setw(12)
@@ -146,13 +152,27 @@ void run(const CompareCommand& c) {
     gains.push_back(file == "default" ? robot.default_gains : read_gains(robot, file));
   }
   const Evaluator evaluator = judge(robot, scenario, c.heldout_seed);
+  const ChatterBounds bounds{c.chatter_bounds[0], c.chatter_bounds[1]};
+  // Every episode of every gain set is a task of its own, so that one gain set uses every thread.
+  const std::size_t per_row = evaluator.episodes().size();
+  std::vector<EpisodeResult> results(rows.size() * per_row);
   tbb::task_arena arena(c.threads);
   arena.execute([&] {
-    tbb::parallel_for(std::size_t{0}, rows.size(), [&](std::size_t k) { rows[k].evaluation = evaluator.evaluate(gains[k]); });
+    tbb::parallel_for(std::size_t{0}, results.size(), [&](std::size_t k) {
+      results[k] = evaluator.run(gains[k / per_row], evaluator.episodes()[k % per_row]);
+    });
   });
+  for (std::size_t k = 0; k < rows.size(); ++k) {
+    const auto first = results.begin() + static_cast<std::ptrdiff_t>(k * per_row);
+    const std::vector<EpisodeResult> mine(first, first + static_cast<std::ptrdiff_t>(per_row));
+    rows[k].evaluation = evaluator.aggregate(mine);
+    for (const EpisodeResult& r : mine)
+      rows[k].within_bounds += r.outcome == Outcome::reached && bounds.excess(r.metrics) == 0;
+  }
   if (!c.out.empty()) {
     Json j = {{"scenario", scenario_json(scenario)}, {"rows", Json::array()}};
     if (c.heldout_seed) j["heldout_seed"] = *c.heldout_seed;
+    j["chatter_bounds"] = {{"mean", bounds.mean}, {"worst_joint", bounds.worst_joint}};
     for (const Row& r : rows) j["rows"].push_back(row_json(r));
     const std::string json_path = base.string() + ".json";
     write_files_atomically({{json_path, json_output_text(j, json_path)}, {base.string() + ".csv", csv(rows)}});
@@ -176,6 +196,12 @@ void add_compare_command(CLI::App& app) {
                   "keep the robot's bodies clear of each other, as reach does by default and the presets train (off: as a run config without \"self_collision\")")
       ->capture_default_str()
       ->check(CLI::IsMember({"on", "off"}));
+  cmd->add_option("--chatter-bounds", options->chatter_bounds,
+                  "MEAN WORST: count the reached episodes whose chatter and worst joint's chatter (reversals per "
+                  "second) are within both")
+      ->expected(2)
+      ->capture_default_str()
+      ->check(number_from(kMinChatterBound, kMaxChatterBound));
   cmd->add_option("--threads", options->threads, "evaluation threads")->capture_default_str()->check(integer_from(1, kMaxThreads));
   cmd->callback([options] { run(*options); });
 }
