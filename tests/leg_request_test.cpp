@@ -1,10 +1,11 @@
 // What a held leg asks of its hip carriers to keep off its own limits and its knee off the
-// stretch (hold.hpp, ask_carriers): the gradient step -kLegLimitRequest R^T dphi/dq_leg. Checked
-// against a central finite difference of phi along the request, with the leg closed again after
-// each displacement: d phi / dt = dphi/dq_leg^T R request = -|request|^2 / kLegLimitRequest. And it
-// is local: only free carriers of the hip are asked, never a locked one. The knee's band keeps a
-// low target beside the other foot from stretching the held knee, where it turned with the
-// agents' smallest back and forth.
+// stretch (hold.hpp, ask_carriers): the gradient step -kLegLimitRequest R^T dphi/dq_leg, cut where
+// it would carry the leg more than kLegRequestShare of the way to phi's minimum along it. Checked
+// against central finite differences with the leg closed again after each displacement: phi's
+// gradient over the hip carriers, and the leg's motion along the request. And it is local: only
+// free carriers of the hip are asked, never a locked one. The knee's band and the veto's approach
+// reach keep a low target beside the other foot from stretching the held knee, where it turned
+// with the agents' smallest back and forth.
 #include <jointly/core/controller.hpp>
 #include <jointly/robots/robot.hpp>
 
@@ -15,6 +16,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <iostream>
 #include <string>
 
 namespace jointly {
@@ -42,14 +44,44 @@ double least_knee_angle(const Episode& e, const HoldModel& hold) {
   return least;
 }
 
-// phi after the carriers moved by t * request and the leg closed the foot again.
-double potential_after(const Controller& c, const Eigen::VectorXd& q, const Eigen::VectorXd& request, double t) {
+// What the exact closure may add to the veto's first-order approach (hold.cpp, kApproachSlack).
+constexpr double kApproachSlackInTest = 1e-5;
+
+// How much faster than its approach reach the held knee came nearer its stretch in any cycle of
+// an episode (rad; at most 0 where the veto held it): kKneeApproachRate of its distance beyond
+// kKneeNearest a cycle.
+double fastest_knee_approach_beyond_reach(const Episode& e, const HoldModel& hold) {
+  double beyond = -1e9;
+  const int knee = hold.leg[3];
+  for (std::size_t k = 1; k < e.trace.size(); ++k) {
+    const double before = e.trace[k - 1].q[knee], approach = before - e.trace[k].q[knee];
+    beyond = std::max(beyond, approach - kKneeApproachRate * std::max(0.0, before - kKneeNearest));
+  }
+  return beyond;
+}
+
+// How far each free joint of the held leg is into its bands, towards their inside: -dphi/dq_leg.
+Eigen::VectorXd into_bands(const Model& model, const Eigen::VectorXd& q, const HoldModel& hold, const std::vector<char>& locked) {
+  Eigen::VectorXd off = Eigen::VectorXd::Zero(model.size());
+  for (int j : hold.leg) {
+    if (locked[j]) continue;
+    const JointModel& joint = model.joints[j];
+    off[j] = std::max(0.0, kLegLimitBand - (q[j] - joint.lower)) - std::max(0.0, kLegLimitBand - (joint.upper - q[j]));
+  }
+  const int knee = hold.leg[3];
+  if (!locked[knee]) off[knee] += std::max(0.0, kKneeStretchBand - q[knee]);
+  return off;
+}
+
+// The configuration after the carriers moved by `displacement` from q and the leg closed the foot
+// again.
+Eigen::VectorXd closed_after(const Controller& c, const Eigen::VectorXd& q, const Eigen::VectorXd& displacement) {
   const Model& model = testing::hrp2().robot.model;
   const HoldModel& hold = c.holds.feet.front();
-  CycleState s = make_cycle_state(model, q + t * request);
-  const HoldResult r = restore_hold(model, s.kinematics, hold, hold_error(model, s.kinematics, hold), c.locked, q, c.period);
+  CycleState s = make_cycle_state(model, q + displacement);
+  const HoldResult r = restore_hold(model, s.kinematics, hold, hold_error(model, s.kinematics, hold), c.locked, q, 1.0);
   EXPECT_TRUE(r.converged);
-  return limit_potential(model, s.kinematics.q, hold, c.locked);
+  return s.kinematics.q;
 }
 
 // Postures of episodes whose left hip comes near its limits (a low target with the right
@@ -58,7 +90,7 @@ double potential_after(const Controller& c, const Eigen::VectorXd& q, const Eige
 // 20 cycles.
 TEST(LegRequest, IsTheGradientStepOfTheLegsLimitPotentialThroughItsAnswer) {
   const Model& model = testing::hrp2().robot.model;
-  int asked = 0, knee_asked = 0;
+  int asked = 0, knee_asked = 0, cut_requests = 0;
   const std::vector<std::pair<Vec3, std::vector<std::string>>> cases = {
       {{0.223, -0.09, 0.258}, {"RARM_JOINT0"}},
       {{0.223, -0.09, 0.258}, {"RARM_JOINT0", "RLEG_JOINT0"}},
@@ -84,16 +116,38 @@ TEST(LegRequest, IsTheGradientStepOfTheLegsLimitPotentialThroughItsAnswer) {
       }
       ++asked;
       knee_asked += q[hold.leg[3]] < kKneeStretchBand;
-      const double h = 1e-5 / request.lpNorm<Eigen::Infinity>();
-      const double slope = (potential_after(c, q, request, h) - potential_after(c, q, request, -h)) / (2 * h);
-      const double expected = -request.squaredNorm() / kLegLimitRequest;
-      EXPECT_NEAR(slope, expected, 1e-4 * std::abs(expected)) << "cycle " << k << " with " << failed.size() << " locked";
+      // phi's gradient over the free carriers, and the leg's motion along the request.
+      const double h = 1e-6;
+      Eigen::VectorXd gradient = Eigen::VectorXd::Zero(model.size());
+      for (int j : hold.hips) {
+        if (c.locked[j]) continue;
+        const Eigen::VectorXd e = h * Eigen::VectorXd::Unit(model.size(), j);
+        gradient[j] = (limit_potential(model, closed_after(c, q, e), hold, c.locked) -
+                       limit_potential(model, closed_after(c, q, -e), hold, c.locked)) / (2 * h);
+      }
+      const double t = 1e-5 / request.lpNorm<Eigen::Infinity>();
+      Eigen::VectorXd moved = (closed_after(c, q, t * request) - closed_after(c, q, -t * request)) / (2 * t);
+      for (int j = 0; j < model.size(); ++j)
+        if (!c.holds.held[j]) moved[j] = 0;
+      // request = -cut kLegLimitRequest gradient, cut in (0, 1]; where cut < 1 the leg moves
+      // exactly kLegRequestShare of the way to phi's least value along it, and never further.
+      const double cut = request.norm() / (kLegLimitRequest * gradient.norm());
+      EXPECT_LE(cut, 1 + 1e-4) << "cycle " << k;
+      EXPECT_LE((request + cut * kLegLimitRequest * gradient).norm(), 1e-4 * request.norm()) << "cycle " << k;
+      const double towards_least = kLegRequestShare * into_bands(model, q, hold, c.locked).dot(moved);
+      EXPECT_LE(moved.squaredNorm(), towards_least * (1 + 1e-3)) << "cycle " << k;
+      if (cut < 1 - 1e-4) {
+        ++cut_requests;
+        EXPECT_NEAR(moved.squaredNorm(), towards_least, 1e-3 * towards_least) << "cycle " << k;
+      }
     }
   }
   // Not vacuous: the left hip spends part of the first two episodes within the band, the knee
-  // part of the third.
+  // part of the third; some requests are cut, some whole.
   EXPECT_GE(asked, 10);
   EXPECT_GE(knee_asked, 3);
+  EXPECT_GE(cut_requests, 1);
+  EXPECT_LT(cut_requests, asked);
 }
 
 // Low targets beside the right foot, with the chest's yaw locked (and the right shoulder's
@@ -109,7 +163,10 @@ TEST(LegRequest, TheDefaultGainsKeepTheHeldKneeOffItsStretch) {
   for (const auto& [target, failed] : cases) {
     const Episode e = testing::hrp2().reach(target, failed);
     EXPECT_EQ(e.outcome, Outcome::reached);
-    EXPECT_GT(least_knee_angle(e, hold), kKneeStretchBand - 0.05) << target.transpose();
+    const double least = least_knee_angle(e, hold);
+    EXPECT_GT(least, kKneeNearest) << target.transpose();
+    EXPECT_LT(least, kKneeStretchBand) << target.transpose();  // it comes into its band
+    EXPECT_LE(fastest_knee_approach_beyond_reach(e, hold), kApproachSlackInTest) << target.transpose();
   }
 }
 
@@ -130,9 +187,37 @@ TEST(LegRequest, AChampionsHeldKneeAndAnkleNoLongerTurnAtItsStretch) {
   MetricsRecorder recorder(robot.model, c.period, task);
   const Episode e = run_episode(robot.model, c, q0, task, options, [&recorder](const CycleState& s) { recorder.observe(s); });
   EXPECT_EQ(e.outcome, Outcome::reached);
-  EXPECT_GT(least_knee_angle(e, c.holds.feet.front()), kKneeStretchBand - 0.05);
+  EXPECT_GT(least_knee_angle(e, c.holds.feet.front()), kKneeNearest);
+  EXPECT_LE(fastest_knee_approach_beyond_reach(e, c.holds.feet.front()), kApproachSlackInTest);
   EXPECT_LE(recorder.metrics().chatter, 0.5);
   EXPECT_LE(recorder.metrics().chatter_worst_joint, 3.0);
+}
+
+// The time preset's champion of seed 1 (tests/data, evolved before the request was cut), on the
+// held-out low target beside the right foot: its hip steps close in on the held knee's stretch
+// as fast as the veto lets them (14 mrad a cycle near 0.1 rad before it had the approach reach),
+// and the knee comes within 3 % of its reach in some cycle, never beyond it.
+TEST(LegRequest, TheVetoHoldsTheKneesApproachToItsStretchAtItsReach) {
+  Robot robot = load_robot("hrp2");
+  robot.self_collision = true;
+  const Gains gains = read_gains(robot, std::string(JOINTLY_TEST_DATA) + "/time_champion_seed1.json");
+  const Eigen::VectorXd q0 = posture(robot, robot.start_posture);
+  const Controller c = stance_controller(robot, q0, gains);
+  const HoldModel& hold = c.holds.feet.front();
+  EpisodeOptions options;
+  options.max_cycles = 2000;
+  options.record = true;
+  const Episode e = run_episode(robot.model, c, q0, point_task(Vec3(0.2, -0.3, 0.1)), options);
+  EXPECT_EQ(e.outcome, Outcome::reached);
+  EXPECT_GT(least_knee_angle(e, hold), kKneeNearest);
+  EXPECT_LE(fastest_knee_approach_beyond_reach(e, hold), kApproachSlackInTest);
+  double nearest_to_reach = 0;  // the largest approach over reach
+  const int knee = hold.leg[3];
+  for (std::size_t k = 1; k < e.trace.size(); ++k) {
+    const double before = e.trace[k - 1].q[knee], reach = kKneeApproachRate * (before - kKneeNearest);
+    if (reach > 0) nearest_to_reach = std::max(nearest_to_reach, (before - e.trace[k].q[knee]) / reach);
+  }
+  EXPECT_GT(nearest_to_reach, 0.97);
 }
 
 }  // namespace

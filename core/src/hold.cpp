@@ -84,6 +84,20 @@ FootJacobian<Cols> foot_jacobian(const Model& model, const Data& data, const Hol
   return jac;
 }
 
+// Whether joint j is the knee of a leg in closed form: the joint whose approach to its stretch
+// is bounded (knee_approach_reach).
+bool is_closed_form_knee(const HoldModel& hold, int j) { return hold.closed_form.applies && j == hold.leg[3]; }
+
+// How far the knee at angle q may move towards its stretch in a cycle (hold.hpp, kKneeApproachRate).
+double knee_approach_reach(const ClosedFormLeg& closed, double q) {
+  const double from_stretch = closed.knee_bend * (q - closed.knee_stretched);
+  return kKneeApproachRate * std::max(0.0, from_stretch - kKneeNearest);
+}
+
+// The exact closure may take the knee towards its stretch by this much more than the veto's first
+// order allowed: a tenth of the smallest step the chatter metric counts.
+constexpr double kApproachSlack = 1e-5;  // rad
+
 HoldResult judge(const Model& model, const Data& data, const HoldModel& hold, const Eigen::VectorXd& q_before,
                  double period) {
   HoldResult r{true, true, 0.0};
@@ -92,6 +106,10 @@ HoldResult judge(const Model& model, const Data& data, const HoldModel& hold, co
     const double q = data.q[j];
     r.within_range = r.within_range && q >= joint.lower && q <= joint.upper;
     r.speed_ratio = std::max(r.speed_ratio, std::abs(q - q_before[j]) / (joint.max_speed * period));
+    if (!is_closed_form_knee(hold, j)) continue;
+    const double approach = -hold.closed_form.knee_bend * (q - q_before[j]);
+    if (approach > 0)
+      r.speed_ratio = std::max(r.speed_ratio, approach / (knee_approach_reach(hold.closed_form, q_before[j]) + kApproachSlack));
   }
   return r;
 }
@@ -385,10 +403,17 @@ const LegLinearization& linearize(const Model& model, const Data& data, const Ho
   return linearization;
 }
 
+// The gradient step R^T wanted, cut where to first order it would move the leg more than
+// kLegRequestShare of the way to the potential's minimum along it: the step t R^T wanted moves the
+// leg by t m, m = R R^T wanted, and phi is least at t = off . m / |m|^2, off = wanted /
+// kLegLimitRequest the leg's distance into its bands.
 template <int LegCols, int HipCols>
 void ask_free_carriers(const LegResponse<LegCols, HipCols>& response, const JointStep<LegCols>& wanted,
                        const FreeJoints& hips, Eigen::VectorXd& request) {
-  const JointStep<HipCols> asked = response.transpose() * wanted;
+  JointStep<HipCols> asked = response.transpose() * wanted;
+  const JointStep<LegCols> moved = response * asked;
+  const double share = kLegRequestShare * wanted.dot(moved) / kLegLimitRequest, moved2 = moved.squaredNorm();
+  if (moved2 > share) asked *= share / moved2;
   for (int c = 0; c < hips.size; ++c) request[hips.index[c]] += asked[c];
 }
 
@@ -450,7 +475,12 @@ bool fit_free_hip_step(const Model& model, const Data& data, const HoldModel& ho
   auto leg_allowed = [&](int r, double& low, double& high) {
     const int j = legs.index[r];
     const double reach = kSpeedShare * model.joints[j].max_speed * period;
-    allowed(j, -reach, reach, low, high);
+    double step_low = -reach, step_high = reach;
+    if (is_closed_form_knee(hold, j)) {
+      const double approach = kSpeedShare * knee_approach_reach(hold.closed_form, data.q[j]);
+      (hold.closed_form.knee_bend > 0 ? step_low : step_high) = hold.closed_form.knee_bend * -std::min(reach, approach);
+    }
+    allowed(j, step_low, step_high, low, high);
   };
   constexpr int kSweeps = 8;
   constexpr double kFollowed = 1e-12;  // a residual of A d = b this small is followed

@@ -130,18 +130,27 @@ void measure_holds(const Model& model, const Data& data, const Holds& holds, Hol
 // (30 a second). The limit's own band is no help: HRP-2's knee limit lies 0.035 rad past
 // straight, so that band starts at 0.065 rad. Only a closed-form leg has the knee's band: its
 // longest posture is known from its geometry; any other leg's is not, and gets none.
+// The step is cut where, to first order, it would carry the leg more than kLegRequestShare of
+// the way to phi's minimum along it. Near the stretch the knee's row of R grows like one over
+// the knee's sine, and so does the request's loop gain, kLegLimitRequest |R_knee|^2. At 0.3 rad
+// it is already about 2: uncut, the knee overshot by as much as it corrected, and turned every
+// cycle at its band's edge for 10-30 cycles.
 // Local like the veto: the leg's own joints, the frame handed down to its hip, and the carriers'
 // columns of the foot's motion.
 inline constexpr double kLegLimitBand = 0.1;      // rad
 inline constexpr double kKneeStretchBand = 0.3;   // rad
 inline constexpr double kLegLimitRequest = 0.05;  // at most 5 mrad of wanted leg motion a cycle
+inline constexpr double kLegRequestShare = 0.5;
 void ask_carriers(const Model& model, const Data& data, const Holds& holds, const std::vector<char>& locked,
                   HoldsData& hd);
 
 struct HoldResult {
   bool converged = false;     // the foot is back in place (see restore_hold)
   bool within_range = false;  // every leg joint inside its position limits
-  double speed_ratio = 0;     // largest |q - q_before| / (speed limit x period) over the leg
+  // The largest share of its allowed motion that a leg joint took: |q - q_before| over its speed
+  // limit x period, and for a closed-form leg's knee its motion towards the stretch over its
+  // approach reach (fit_hip_step).
+  double speed_ratio = 0;
 
   bool ok() const { return converged && within_range && speed_ratio <= 1 + 1e-9; }
 };
@@ -161,10 +170,17 @@ struct CarrierBounds {
 // joints, on a subspace of hip steps with fewer. So the hips' step is projected onto the steps
 // whose foot motion the leg can undo (and which also take back, in the directions the leg cannot
 // reach, the foot error left by the last cycle), then, as little as it takes, onto those whose
-// dq_leg keeps every leg joint inside its limits and its speed limit, and every carrier within
-// `carriers`; what still does not fit is scaled down. Locked joints keep a zero step. The leg's
-// part of `step` is set to its predicted dq_leg, where the closure starts from. True when the veto
+// dq_leg keeps every leg joint inside its limits and its speed limit, a closed-form leg's knee
+// within its approach reach, and every carrier within `carriers`; what still does not fit is
+// scaled down. The knee's approach reach: it may come nearer its stretch in a cycle by at most
+// kKneeApproachRate of its distance beyond kKneeNearest. The request alone (ask_carriers) does
+// not hold it: near the stretch the agents' hip steps turned the knee by up to 14 mrad a cycle,
+// more than a request cut to keep its loop stable takes back; so the veto takes from the hips'
+// step what would close in on the stretch faster. Locked joints keep a zero step. The leg's part
+// of `step` is set to its predicted dq_leg, where the closure starts from. True when the veto
 // changed the step. `linearization` is the leg's, worked out here unless it is current.
+inline constexpr double kKneeApproachRate = 0.1;  // of the distance, a cycle
+inline constexpr double kKneeNearest = 0.1;        // rad from the stretch
 bool fit_hip_step(const Model& model, const Data& data, const HoldModel& hold, const std::vector<char>& locked,
                   double period, const CarrierBounds& carriers, LegLinearization& linearization, Eigen::VectorXd& step);
 
