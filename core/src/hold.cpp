@@ -382,7 +382,7 @@ bool motion_off_limits(const Model& model, const Data& data, const HoldModel& ho
     const JointModel& joint = model.joints[legs.index[r]];
     const double q = data.q[legs.index[r]];
     double off = std::max(0.0, kLegLimitBand - (q - joint.lower)) - std::max(0.0, kLegLimitBand - (joint.upper - q));
-    if (closed.applies && legs.index[r] == hold.leg[3])
+    if (is_closed_form_knee(hold, legs.index[r]))
       off += closed.knee_bend * std::max(0.0, kKneeStretchBand - closed.knee_bend * (q - closed.knee_stretched));
     wanted[r] = kLegLimitRequest * off;
   }
