@@ -16,7 +16,6 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <iostream>
 #include <string>
 
 namespace jointly {
@@ -47,17 +46,24 @@ double least_knee_angle(const Episode& e, const HoldModel& hold) {
 // What the exact closure may add to the veto's first-order approach (hold.cpp, kApproachSlack).
 constexpr double kApproachSlackInTest = 1e-5;
 
-// How much faster than its approach reach the held knee came nearer its stretch in any cycle of
-// an episode (rad; at most 0 where the veto held it): kKneeApproachRate of its distance beyond
-// kKneeNearest a cycle.
-double fastest_knee_approach_beyond_reach(const Episode& e, const HoldModel& hold) {
-  double beyond = -1e9;
+// How the held knee came nearer its stretch over an episode, against its approach reach
+// (kKneeApproachRate of its distance beyond kKneeNearest a cycle): by how much it went past the
+// reach at most (rad; at most 0 where the veto held it), and the largest share of the reach taken.
+struct KneeApproach {
+  double beyond_reach = -1e9;
+  double largest_share = 0;
+};
+
+KneeApproach knee_approach(const Episode& e, const HoldModel& hold) {
+  KneeApproach a;
   const int knee = hold.leg[3];
   for (std::size_t k = 1; k < e.trace.size(); ++k) {
     const double before = e.trace[k - 1].q[knee], approach = before - e.trace[k].q[knee];
-    beyond = std::max(beyond, approach - kKneeApproachRate * std::max(0.0, before - kKneeNearest));
+    const double reach = kKneeApproachRate * std::max(0.0, before - kKneeNearest);
+    a.beyond_reach = std::max(a.beyond_reach, approach - reach);
+    if (reach > 0) a.largest_share = std::max(a.largest_share, approach / reach);
   }
-  return beyond;
+  return a;
 }
 
 // How far each free joint of the held leg is into its bands, towards their inside: -dphi/dq_leg.
@@ -151,8 +157,9 @@ TEST(LegRequest, IsTheGradientStepOfTheLegsLimitPotentialThroughItsAnswer) {
 }
 
 // Low targets beside the right foot, with the chest's yaw locked (and the right shoulder's
-// pitch): the default gains straightened the held knee to 0.054-0.060 rad before it had a band, and
-// keep it at 0.277-0.283 now.
+// pitch): the default gains straightened the held knee to 0.054-0.060 rad before it had a band;
+// with the cut request the knee comes to 0.19-0.20 rad, inside its band and beyond its approach
+// reach's 0.1.
 TEST(LegRequest, TheDefaultGainsKeepTheHeldKneeOffItsStretch) {
   const Controller c = stance_controller(testing::hrp2().robot, testing::hrp2().q0, testing::hrp2().robot.default_gains);
   const HoldModel& hold = c.holds.feet.front();
@@ -166,14 +173,14 @@ TEST(LegRequest, TheDefaultGainsKeepTheHeldKneeOffItsStretch) {
     const double least = least_knee_angle(e, hold);
     EXPECT_GT(least, kKneeNearest) << target.transpose();
     EXPECT_LT(least, kKneeStretchBand) << target.transpose();  // it comes into its band
-    EXPECT_LE(fastest_knee_approach_beyond_reach(e, hold), kApproachSlackInTest) << target.transpose();
+    EXPECT_LE(knee_approach(e, hold).beyond_reach, kApproachSlackInTest) << target.transpose();
   }
 }
 
 // The energy preset's champion of seed 1 (tests/data), on its held-out low target with the chest's
 // yaw failed, as `reach` runs it (bodies kept apart): the held knee went down to 0.058 rad, and it
 // and the ankle's pitch turned 30 and 26 times a second (chatter 2.21, worst joint 30.4). Now
-// within both of issue 6's bounds: 0.20 and 1.25.
+// within both of issue 6's bounds: 0.20 and 1.24.
 TEST(LegRequest, AChampionsHeldKneeAndAnkleNoLongerTurnAtItsStretch) {
   Robot robot = load_robot("hrp2");
   robot.self_collision = true;
@@ -188,7 +195,7 @@ TEST(LegRequest, AChampionsHeldKneeAndAnkleNoLongerTurnAtItsStretch) {
   const Episode e = run_episode(robot.model, c, q0, task, options, [&recorder](const CycleState& s) { recorder.observe(s); });
   EXPECT_EQ(e.outcome, Outcome::reached);
   EXPECT_GT(least_knee_angle(e, c.holds.feet.front()), kKneeNearest);
-  EXPECT_LE(fastest_knee_approach_beyond_reach(e, c.holds.feet.front()), kApproachSlackInTest);
+  EXPECT_LE(knee_approach(e, c.holds.feet.front()).beyond_reach, kApproachSlackInTest);
   EXPECT_LE(recorder.metrics().chatter, 0.5);
   EXPECT_LE(recorder.metrics().chatter_worst_joint, 3.0);
 }
@@ -210,14 +217,9 @@ TEST(LegRequest, TheVetoHoldsTheKneesApproachToItsStretchAtItsReach) {
   const Episode e = run_episode(robot.model, c, q0, point_task(Vec3(0.2, -0.3, 0.1)), options);
   EXPECT_EQ(e.outcome, Outcome::reached);
   EXPECT_GT(least_knee_angle(e, hold), kKneeNearest);
-  EXPECT_LE(fastest_knee_approach_beyond_reach(e, hold), kApproachSlackInTest);
-  double nearest_to_reach = 0;  // the largest approach over reach
-  const int knee = hold.leg[3];
-  for (std::size_t k = 1; k < e.trace.size(); ++k) {
-    const double before = e.trace[k - 1].q[knee], reach = kKneeApproachRate * (before - kKneeNearest);
-    if (reach > 0) nearest_to_reach = std::max(nearest_to_reach, (before - e.trace[k].q[knee]) / reach);
-  }
-  EXPECT_GT(nearest_to_reach, 0.97);
+  const KneeApproach approach = knee_approach(e, hold);
+  EXPECT_LE(approach.beyond_reach, kApproachSlackInTest);
+  EXPECT_GT(approach.largest_share, 0.97);
 }
 
 }  // namespace
