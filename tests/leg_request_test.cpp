@@ -5,7 +5,8 @@
 // gradient over the hip carriers, and the leg's motion along the request. And it is local: only
 // free carriers of the hip are asked, never a locked one. The knee's band and the veto's approach
 // reach keep a low target beside the other foot from stretching the held knee, where it turned
-// with the agents' smallest back and forth.
+// with the agents' smallest back and forth, and the approach reach keeps the leg's joints off
+// their limits, where the exact closure failed.
 #include <jointly/core/controller.hpp>
 #include <jointly/robots/robot.hpp>
 
@@ -46,24 +47,36 @@ double least_knee_angle(const Episode& e, const HoldModel& hold) {
 // What the exact closure may add to the veto's first-order approach (hold.cpp, kApproachSlack).
 constexpr double kApproachSlackInTest = 1e-5;
 
-// How the held knee came nearer its stretch over an episode, against its approach reach
-// (kKneeApproachRate of its distance beyond kKneeNearest a cycle): by how much it went past the
-// reach at most (rad; at most 0 where the veto held it), and the largest share of the reach taken.
-struct KneeApproach {
+// How a joint of the held leg came nearer a bound over an episode, against its approach reach
+// (kApproachRate of its distance beyond `nearest` a cycle): by how much it went past the reach at
+// most (rad; at most 0 where the veto held it), and the largest share of the reach taken. `side`
+// is +1 for a bound below the joint (a lower limit, the knee's stretch), -1 for one above.
+struct Approach {
   double beyond_reach = -1e9;
   double largest_share = 0;
 };
 
-KneeApproach knee_approach(const Episode& e, const HoldModel& hold) {
-  KneeApproach a;
-  const int knee = hold.leg[3];
+Approach approach(const Episode& e, int joint, double bound, double side, double nearest) {
+  Approach a;
   for (std::size_t k = 1; k < e.trace.size(); ++k) {
-    const double before = e.trace[k - 1].q[knee], approach = before - e.trace[k].q[knee];
-    const double reach = kKneeApproachRate * std::max(0.0, before - kKneeNearest);
-    a.beyond_reach = std::max(a.beyond_reach, approach - reach);
-    if (reach > 0) a.largest_share = std::max(a.largest_share, approach / reach);
+    const double before = e.trace[k - 1].q[joint], closer = side * (before - e.trace[k].q[joint]);
+    const double reach = kApproachRate * std::max(0.0, side * (before - bound) - nearest);
+    a.beyond_reach = std::max(a.beyond_reach, closer - reach);
+    if (reach > 0) a.largest_share = std::max(a.largest_share, closer / reach);
   }
   return a;
+}
+
+Approach knee_approach(const Episode& e, const HoldModel& hold) { return approach(e, hold.leg[3], 0.0, 1, kKneeNearest); }
+
+// The largest excess over its approach reach of any held leg joint towards either of its limits.
+double beyond_limit_reach(const Model& model, const Episode& e, const HoldModel& hold) {
+  double beyond = -1e9;
+  for (int j : hold.leg) {
+    beyond = std::max(beyond, approach(e, j, model.joints[j].lower, 1, kLimitNearest).beyond_reach);
+    beyond = std::max(beyond, approach(e, j, model.joints[j].upper, -1, kLimitNearest).beyond_reach);
+  }
+  return beyond;
 }
 
 // How far each free joint of the held leg is into its bands, towards their inside: -dphi/dq_leg.
@@ -177,49 +190,80 @@ TEST(LegRequest, TheDefaultGainsKeepTheHeldKneeOffItsStretch) {
   }
 }
 
-// The energy preset's champion of seed 1 (tests/data), on its held-out low target with the chest's
-// yaw failed, as `reach` runs it (bodies kept apart): the held knee went down to 0.058 rad, and it
-// and the ankle's pitch turned 30 and 26 times a second (chatter 2.21, worst joint 30.4). Now
-// within both of issue 6's bounds: 0.20 and 1.24.
-TEST(LegRequest, AChampionsHeldKneeAndAnkleNoLongerTurnAtItsStretch) {
+// A champion (tests/data) on the held-out low target beside the right foot, as `reach` runs it
+// (bodies kept apart), recorded, with its motion's metrics.
+struct ChampionRun {
   Robot robot = load_robot("hrp2");
-  robot.self_collision = true;
-  const Gains gains = read_gains(robot, std::string(JOINTLY_TEST_DATA) + "/energy_champion_seed1.json");
-  const Eigen::VectorXd q0 = posture(robot, robot.start_posture);
-  const Controller c = stance_controller(robot, q0, gains, joint_indices(robot, {"CHEST_JOINT0"}, "test"));
+  Controller controller;
+  Episode episode;
+  MotionMetrics metrics;
+};
+
+ChampionRun run_champion(const std::string& gains_file, const std::vector<std::string>& failed) {
+  ChampionRun run;
+  run.robot.self_collision = true;
+  const Gains gains = read_gains(run.robot, std::string(JOINTLY_TEST_DATA) + "/" + gains_file);
+  const Eigen::VectorXd q0 = posture(run.robot, run.robot.start_posture);
+  run.controller = stance_controller(run.robot, q0, gains, joint_indices(run.robot, failed, "test"));
   EpisodeOptions options;
   options.max_cycles = 2000;
   options.record = true;
   const Task task = point_task(Vec3(0.2, -0.3, 0.1));
-  MetricsRecorder recorder(robot.model, c.period, task);
-  const Episode e = run_episode(robot.model, c, q0, task, options, [&recorder](const CycleState& s) { recorder.observe(s); });
-  EXPECT_EQ(e.outcome, Outcome::reached);
-  EXPECT_GT(least_knee_angle(e, c.holds.feet.front()), kKneeNearest);
-  EXPECT_LE(knee_approach(e, c.holds.feet.front()).beyond_reach, kApproachSlackInTest);
-  EXPECT_LE(recorder.metrics().chatter, 0.5);
-  EXPECT_LE(recorder.metrics().chatter_worst_joint, 3.0);
+  MetricsRecorder recorder(run.robot.model, run.controller.period, task);
+  run.episode = run_episode(run.robot.model, run.controller, q0, task, options,
+                            [&recorder](const CycleState& s) { recorder.observe(s); });
+  run.metrics = recorder.metrics();
+  return run;
 }
 
-// The time preset's champion of seed 1 (tests/data, evolved before the request was cut), on the
-// held-out low target beside the right foot: its hip steps close in on the held knee's stretch
-// as fast as the veto lets them (14 mrad a cycle near 0.1 rad before it had the approach reach),
-// and the knee comes within 3 % of its reach in some cycle, never beyond it.
+// The energy preset's champion of seed 1, with the chest's yaw failed: the held knee went down to
+// 0.058 rad, and it and the ankle's pitch turned 30 and 26 times a second (chatter 2.21, worst
+// joint 30.4). Now within both of issue 6's bounds: 0.20 and 1.24.
+TEST(LegRequest, AChampionsHeldKneeAndAnkleNoLongerTurnAtItsStretch) {
+  const ChampionRun run = run_champion("energy_champion_seed1.json", {"CHEST_JOINT0"});
+  const HoldModel& hold = run.controller.holds.feet.front();
+  EXPECT_EQ(run.episode.outcome, Outcome::reached);
+  EXPECT_GT(least_knee_angle(run.episode, hold), kKneeNearest);
+  EXPECT_LE(knee_approach(run.episode, hold).beyond_reach, kApproachSlackInTest);
+  EXPECT_LE(run.metrics.chatter, 0.5);
+  EXPECT_LE(run.metrics.chatter_worst_joint, 3.0);
+}
+
+// The time preset's champion of seed 1 (evolved before the request was cut): its hip steps close
+// in on the held knee's stretch as fast as the veto lets them (14 mrad a cycle near 0.1 rad before
+// it had the approach reach), and the knee comes within 3 % of its reach in some cycle, never
+// beyond it; no leg joint closes on a limit faster than its reach either.
 TEST(LegRequest, TheVetoHoldsTheKneesApproachToItsStretchAtItsReach) {
-  Robot robot = load_robot("hrp2");
-  robot.self_collision = true;
-  const Gains gains = read_gains(robot, std::string(JOINTLY_TEST_DATA) + "/time_champion_seed1.json");
-  const Eigen::VectorXd q0 = posture(robot, robot.start_posture);
-  const Controller c = stance_controller(robot, q0, gains);
-  const HoldModel& hold = c.holds.feet.front();
-  EpisodeOptions options;
-  options.max_cycles = 2000;
-  options.record = true;
-  const Episode e = run_episode(robot.model, c, q0, point_task(Vec3(0.2, -0.3, 0.1)), options);
-  EXPECT_EQ(e.outcome, Outcome::reached);
-  EXPECT_GT(least_knee_angle(e, hold), kKneeNearest);
-  const KneeApproach approach = knee_approach(e, hold);
-  EXPECT_LE(approach.beyond_reach, kApproachSlackInTest);
-  EXPECT_GT(approach.largest_share, 0.97);
+  const ChampionRun run = run_champion("time_champion_seed1.json", {});
+  const HoldModel& hold = run.controller.holds.feet.front();
+  EXPECT_EQ(run.episode.outcome, Outcome::reached);
+  EXPECT_GT(least_knee_angle(run.episode, hold), kKneeNearest);
+  const Approach knee = knee_approach(run.episode, hold);
+  EXPECT_LE(knee.beyond_reach, kApproachSlackInTest);
+  EXPECT_GT(knee.largest_share, 0.97);
+  EXPECT_LE(beyond_limit_reach(run.robot.model, run.episode, hold), kApproachSlackInTest);
+}
+
+// The energy preset's champion of seed 1 evolved when only the knee had an approach reach, with
+// the chest's yaw failed: its hip steps carried the held hip's yaw onto its limit (-0.5236 rad).
+// There the exact closure of the veto's first-order step took the yaw past its limit in most
+// cycles; the halved steps, and where they failed the carriers' steps one at a time, turned the
+// knee back and forth 11.95 times a second. Now the yaw closes on its limit at its approach reach
+// and stops kLimitNearest short of it; the worst joint turns 3.97 times a second.
+TEST(LegRequest, TheVetoHoldsTheHipsYawOffItsLimitAtItsReach) {
+  const ChampionRun run = run_champion("energy_champion_seed1_knee_veto.json", {"CHEST_JOINT0"});
+  const HoldModel& hold = run.controller.holds.feet.front();
+  const int yaw = hold.leg[0];
+  const double lower = run.robot.model.joints[yaw].lower;
+  EXPECT_EQ(run.episode.outcome, Outcome::reached);
+  double nearest = 1e9;
+  for (const CycleRecord& r : run.episode.trace) nearest = std::min(nearest, r.q[yaw] - lower);
+  EXPECT_GT(nearest, kLimitNearest - 1e-4);
+  EXPECT_LT(nearest, 1.01 * kLimitNearest);  // it does come as near as that
+  const Approach yaw_approach = approach(run.episode, yaw, lower, 1, kLimitNearest);
+  EXPECT_GT(yaw_approach.largest_share, 0.9);
+  EXPECT_LE(beyond_limit_reach(run.robot.model, run.episode, hold), kApproachSlackInTest);
+  EXPECT_LE(run.metrics.chatter_worst_joint, 6.0);  // half of what it was
 }
 
 }  // namespace

@@ -85,17 +85,29 @@ FootJacobian<Cols> foot_jacobian(const Model& model, const Data& data, const Hol
 }
 
 // Whether joint j is the knee of a leg in closed form: the joint whose approach to its stretch
-// is bounded (knee_approach_reach).
+// is bounded too (approach_reach).
 bool is_closed_form_knee(const HoldModel& hold, int j) { return hold.closed_form.applies && j == hold.leg[3]; }
 
-// How far the knee at angle q may move towards its stretch in a cycle (hold.hpp, kKneeApproachRate).
-double knee_approach_reach(const ClosedFormLeg& closed, double q) {
-  const double from_stretch = closed.knee_bend * (q - closed.knee_stretched);
-  return kKneeApproachRate * std::max(0.0, from_stretch - kKneeNearest);
+// How far leg joint j at angle q may move in a cycle towards its lower and its upper side: its
+// approach reach (hold.hpp, kApproachRate).
+struct ApproachReach {
+  double down = 0, up = 0;  // rad, >= 0
+};
+
+ApproachReach approach_reach(const Model& model, const HoldModel& hold, int j, double q) {
+  auto reach = [](double distance, double nearest) { return kApproachRate * std::max(0.0, distance - nearest); };
+  const JointModel& joint = model.joints[j];
+  ApproachReach r{reach(q - joint.lower, kLimitNearest), reach(joint.upper - q, kLimitNearest)};
+  if (is_closed_form_knee(hold, j)) {
+    const ClosedFormLeg& closed = hold.closed_form;
+    double& towards_stretch = closed.knee_bend > 0 ? r.down : r.up;
+    towards_stretch = std::min(towards_stretch, reach(closed.knee_bend * (q - closed.knee_stretched), kKneeNearest));
+  }
+  return r;
 }
 
-// The exact closure may take the knee towards its stretch by this much more than the veto's first
-// order allowed: a tenth of the smallest step the chatter metric counts.
+// The exact closure may take a leg joint towards a limit or the stretch by this much more than the
+// veto's first order allowed: a tenth of the smallest step the chatter metric counts.
 constexpr double kApproachSlack = 1e-5;  // rad
 
 HoldResult judge(const Model& model, const Data& data, const HoldModel& hold, const Eigen::VectorXd& q_before,
@@ -103,13 +115,11 @@ HoldResult judge(const Model& model, const Data& data, const HoldModel& hold, co
   HoldResult r{true, true, 0.0};
   for (int j : hold.leg) {
     const JointModel& joint = model.joints[j];
-    const double q = data.q[j];
+    const double q = data.q[j], motion = q - q_before[j];
     r.within_range = r.within_range && q >= joint.lower && q <= joint.upper;
-    r.speed_ratio = std::max(r.speed_ratio, std::abs(q - q_before[j]) / (joint.max_speed * period));
-    if (!is_closed_form_knee(hold, j)) continue;
-    const double approach = -hold.closed_form.knee_bend * (q - q_before[j]);
-    if (approach > 0)
-      r.speed_ratio = std::max(r.speed_ratio, approach / (knee_approach_reach(hold.closed_form, q_before[j]) + kApproachSlack));
+    const ApproachReach approach = approach_reach(model, hold, j, q_before[j]);
+    const double allowed = std::min(joint.max_speed * period, (motion < 0 ? approach.down : approach.up) + kApproachSlack);
+    r.speed_ratio = std::max(r.speed_ratio, std::abs(motion) / allowed);
   }
   return r;
 }
@@ -474,13 +484,9 @@ bool fit_free_hip_step(const Model& model, const Data& data, const HoldModel& ho
   };
   auto leg_allowed = [&](int r, double& low, double& high) {
     const int j = legs.index[r];
-    const double reach = kSpeedShare * model.joints[j].max_speed * period;
-    double step_low = -reach, step_high = reach;
-    if (is_closed_form_knee(hold, j)) {
-      const double approach = kSpeedShare * knee_approach_reach(hold.closed_form, data.q[j]);
-      (hold.closed_form.knee_bend > 0 ? step_low : step_high) = hold.closed_form.knee_bend * -std::min(reach, approach);
-    }
-    allowed(j, step_low, step_high, low, high);
+    const double reach = model.joints[j].max_speed * period;
+    const ApproachReach approach = approach_reach(model, hold, j, data.q[j]);
+    allowed(j, -kSpeedShare * std::min(reach, approach.down), kSpeedShare * std::min(reach, approach.up), low, high);
   };
   constexpr int kSweeps = 8;
   constexpr double kFollowed = 1e-12;  // a residual of A d = b this small is followed

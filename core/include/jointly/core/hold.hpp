@@ -147,9 +147,8 @@ void ask_carriers(const Model& model, const Data& data, const Holds& holds, cons
 struct HoldResult {
   bool converged = false;     // the foot is back in place (see restore_hold)
   bool within_range = false;  // every leg joint inside its position limits
-  // The largest share of its allowed motion that a leg joint took: |q - q_before| over its speed
-  // limit x period, and for a closed-form leg's knee its motion towards the stretch over its
-  // approach reach (fit_hip_step).
+  // The largest share of its allowed motion that a leg joint took: |q - q_before| over the least of
+  // its speed limit x period and its approach reach on the side it moved to (fit_hip_step).
   double speed_ratio = 0;
 
   bool ok() const { return converged && within_range && speed_ratio <= 1 + 1e-9; }
@@ -170,17 +169,23 @@ struct CarrierBounds {
 // joints, on a subspace of hip steps with fewer. So the hips' step is projected onto the steps
 // whose foot motion the leg can undo (and which also take back, in the directions the leg cannot
 // reach, the foot error left by the last cycle), then, as little as it takes, onto those whose
-// dq_leg keeps every leg joint inside its limits and its speed limit, a closed-form leg's knee
-// within its approach reach, and every carrier within `carriers`; what still does not fit is
-// scaled down. The knee's approach reach: it may come nearer its stretch in a cycle by at most
-// kKneeApproachRate of its distance beyond kKneeNearest. The request alone (ask_carriers) does
-// not hold it: near the stretch the agents' hip steps turned the knee by up to 14 mrad a cycle,
-// more than a request cut to keep its loop stable takes back; so the veto takes from the hips'
-// step what would close in on the stretch faster. Locked joints keep a zero step. The leg's part
-// of `step` is set to its predicted dq_leg, where the closure starts from. True when the veto
-// changed the step. `linearization` is the leg's, worked out here unless it is current.
-inline constexpr double kKneeApproachRate = 0.1;  // of the distance, a cycle
-inline constexpr double kKneeNearest = 0.1;        // rad from the stretch
+// dq_leg keeps every leg joint within its speed limit and its approach reach, and every carrier
+// within `carriers`; what still does not fit is scaled down. The approach reach: a leg joint may
+// come nearer a limit in a cycle by at most kApproachRate of its distance to it beyond
+// kLimitNearest, and a closed-form leg's knee nearer its stretch by kApproachRate of its distance
+// beyond kKneeNearest. The request alone (ask_carriers) does not hold a leg off what pins it: the
+// agents' hip steps turned the knee by up to 14 mrad a cycle near its stretch, more than a request
+// cut to keep its loop stable takes back, and put a hip yaw or roll exactly on its limit. There
+// the exact closure of a step that the veto had fitted to first order took the joint past the
+// limit in most cycles; the step was halved, and where halving failed the carriers took their steps one at a time, which
+// turned the knee back and forth (12 reversals a second on the worst joint). Slowing every leg
+// joint down as it closes on what pins it leaves the exact closure room for the second order.
+// Locked joints keep a zero step. The leg's part of `step` is set to its predicted dq_leg, where
+// the closure starts from. True when the veto changed the step. `linearization` is the leg's,
+// worked out here unless it is current.
+inline constexpr double kApproachRate = 0.1;   // of the distance, a cycle
+inline constexpr double kLimitNearest = 0.01;  // rad from a limit
+inline constexpr double kKneeNearest = 0.1;    // rad from the stretch
 bool fit_hip_step(const Model& model, const Data& data, const HoldModel& hold, const std::vector<char>& locked,
                   double period, const CarrierBounds& carriers, LegLinearization& linearization, Eigen::VectorXd& step);
 
