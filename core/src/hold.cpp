@@ -118,7 +118,8 @@ HoldResult judge(const Model& model, const Data& data, const HoldModel& hold, co
     const double q = data.q[j], motion = q - q_before[j];
     r.within_range = r.within_range && q >= joint.lower && q <= joint.upper;
     const ApproachReach approach = approach_reach(model, hold, j, q_before[j]);
-    const double allowed = std::min(joint.max_speed * period, (motion < 0 ? approach.down : approach.up) + kApproachSlack);
+    const double towards = motion < 0 ? approach.down : approach.up;
+    const double allowed = std::min(joint.max_speed * period, towards + kApproachSlack);
     r.speed_ratio = std::max(r.speed_ratio, std::abs(motion) / allowed);
   }
   return r;

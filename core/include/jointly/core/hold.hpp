@@ -177,9 +177,10 @@ struct CarrierBounds {
 // agents' hip steps turned the knee by up to 14 mrad a cycle near its stretch, more than a request
 // cut to keep its loop stable takes back, and put a hip yaw or roll exactly on its limit. There
 // the exact closure of a step that the veto had fitted to first order took the joint past the
-// limit in most cycles; the step was halved, and where halving failed the carriers took their steps one at a time, which
-// turned the knee back and forth (12 reversals a second on the worst joint). Slowing every leg
-// joint down as it closes on what pins it leaves the exact closure room for the second order.
+// limit in most cycles; the step was halved, and where halving failed the carriers took their
+// steps one at a time, which turned the knee back and forth (12 reversals a second on the worst
+// joint). Slowing every leg joint down as it closes on what pins it leaves the exact closure room
+// for the second order.
 // Locked joints keep a zero step. The leg's part of `step` is set to its predicted dq_leg, where
 // the closure starts from. True when the veto changed the step. `linearization` is the leg's,
 // worked out here unless it is current.
