@@ -37,10 +37,10 @@ double limit_potential(const Model& model, const Eigen::VectorXd& q, const HoldM
   return phi + 0.5 * stretched * stretched;
 }
 
-// The held knee's smallest angle over an episode.
-double least_knee_angle(const Episode& e, const HoldModel& hold) {
+// A joint's smallest angle over an episode.
+double least_angle(const Episode& e, int joint) {
   double least = 1e9;
-  for (const CycleRecord& r : e.trace) least = std::min(least, r.q[hold.leg[3]]);
+  for (const CycleRecord& r : e.trace) least = std::min(least, r.q[joint]);
   return least;
 }
 
@@ -183,7 +183,7 @@ TEST(LegRequest, TheDefaultGainsKeepTheHeldKneeOffItsStretch) {
   for (const auto& [target, failed] : cases) {
     const Episode e = testing::hrp2().reach(target, failed);
     EXPECT_EQ(e.outcome, Outcome::reached);
-    const double least = least_knee_angle(e, hold);
+    const double least = least_angle(e, hold.leg[3]);
     EXPECT_GT(least, kKneeNearest) << target.transpose();
     EXPECT_LT(least, kKneeStretchBand) << target.transpose();  // it comes into its band
     EXPECT_LE(knee_approach(e, hold).beyond_reach, kApproachSlackInTest) << target.transpose();
@@ -223,7 +223,7 @@ TEST(LegRequest, AChampionsHeldKneeAndAnkleNoLongerTurnAtItsStretch) {
   const ChampionRun run = run_champion("energy_champion_seed1.json", {"CHEST_JOINT0"});
   const HoldModel& hold = run.controller.holds.feet.front();
   EXPECT_EQ(run.episode.outcome, Outcome::reached);
-  EXPECT_GT(least_knee_angle(run.episode, hold), kKneeNearest);
+  EXPECT_GT(least_angle(run.episode, hold.leg[3]), kKneeNearest);
   EXPECT_LE(knee_approach(run.episode, hold).beyond_reach, kApproachSlackInTest);
   EXPECT_LE(run.metrics.chatter, 0.5);
   EXPECT_LE(run.metrics.chatter_worst_joint, 3.0);
@@ -237,7 +237,7 @@ TEST(LegRequest, TheVetoHoldsTheKneesApproachToItsStretchAtItsReach) {
   const ChampionRun run = run_champion("time_champion_seed1.json", {});
   const HoldModel& hold = run.controller.holds.feet.front();
   EXPECT_EQ(run.episode.outcome, Outcome::reached);
-  EXPECT_GT(least_knee_angle(run.episode, hold), kKneeNearest);
+  EXPECT_GT(least_angle(run.episode, hold.leg[3]), kKneeNearest);
   const Approach knee = knee_approach(run.episode, hold);
   EXPECT_LE(knee.beyond_reach, kApproachSlackInTest);
   EXPECT_GT(knee.largest_share, 0.97);
@@ -256,8 +256,7 @@ TEST(LegRequest, TheVetoHoldsTheHipsYawOffItsLimitAtItsReach) {
   const int yaw = hold.leg[0];
   const double lower = run.robot.model.joints[yaw].lower;
   EXPECT_EQ(run.episode.outcome, Outcome::reached);
-  double nearest = 1e9;
-  for (const CycleRecord& r : run.episode.trace) nearest = std::min(nearest, r.q[yaw] - lower);
+  const double nearest = least_angle(run.episode, yaw) - lower;
   EXPECT_GT(nearest, kLimitNearest - 1e-4);
   EXPECT_LT(nearest, 1.01 * kLimitNearest);  // it does come as near as that
   const Approach yaw_approach = approach(run.episode, yaw, lower, 1, kLimitNearest);

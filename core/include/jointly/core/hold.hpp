@@ -180,10 +180,9 @@ struct CarrierBounds {
 // limit in most cycles; the step was halved, and where halving failed the carriers took their
 // steps one at a time, which turned the knee back and forth (12 reversals a second on the worst
 // joint). Slowing every leg joint down as it closes on what pins it leaves the exact closure room
-// for the second order.
-// Locked joints keep a zero step. The leg's part of `step` is set to its predicted dq_leg, where
-// the closure starts from. True when the veto changed the step. `linearization` is the leg's,
-// worked out here unless it is current.
+// for the second order. Locked joints keep a zero step. The leg's part of `step` is set to its
+// predicted dq_leg, where the closure starts from. True when the veto changed the step.
+// `linearization` is the leg's, worked out here unless it is current.
 inline constexpr double kApproachRate = 0.1;   // of the distance, a cycle
 inline constexpr double kLimitNearest = 0.01;  // rad from a limit
 inline constexpr double kKneeNearest = 0.1;    // rad from the stretch
