@@ -122,8 +122,8 @@ TEST(SupportLeg, TrajectoryPresetsAreFollowedWithLessChatter) {
 }
 
 // Round obstacles the leg waits too: on the 15 preset obstacle tasks every episode is still
-// reached and one is beyond issue 6's bounds, where the paper's law (as every obstacle task ran
-// before) leaves three beyond.
+// reached and within issue 6's bounds, where the paper's law (as every obstacle task ran before)
+// leaves three beyond.
 TEST(SupportLeg, ObstacleTasksAreReachedWithLessChatterThanWithThePapersLaw) {
   const Robot &waiting = testing::hrp2().robot, &always = testing::hrp2_paper_leg().robot;
   const auto beyond = [](const EpisodeResult& r) { return r.metrics.chatter > 0.5 || r.metrics.chatter_worst_joint > 3.0; };
@@ -139,8 +139,46 @@ TEST(SupportLeg, ObstacleTasksAreReachedWithLessChatterThanWithThePapersLaw) {
       beyond_with_the_papers_law += beyond(p);
     }
   }
-  EXPECT_LE(beyond_waiting, 1);
+  EXPECT_EQ(beyond_waiting, 0);
   EXPECT_GE(beyond_with_the_papers_law, 3);
+}
+
+// A waiting leg follows only the balance: where the COM is further from the support edge than from
+// its centre (the balance part is 0) and the legs ask nothing of their hips, no hip carrier moves,
+// however near the hand an obstacle is. The diagonal bar of the obstacle training scenario starts
+// within the hand's clearance zone; taking the clearance step alone, the waiting knee and ankle
+// swung the body away, and the task went beyond issue 6's bounds.
+TEST(SupportLeg, AWaitingLegLeavesTheClearanceToTheOtherAgents) {
+  const testing::Hrp2Stance& hrp2 = testing::hrp2();
+  Task task = point_task(Vec3(0.3, -0.1, 0.9));
+  task.obstacles.push_back(capsule(Vec3(0.1, -0.3, 0.8), Vec3(0.3, -0.1, 0.7), 0.03));
+  struct Seen {
+    bool only_balance_asked = false;  // by what sense() saw, for the step that follows
+    bool carriers_reach = false;      // after the step before
+    Eigen::VectorXd step;             // the step before
+  };
+  std::vector<Seen> seen;
+  const auto observe = [&seen](const CycleState& s) {
+    const SupportGeometry& g = s.agents.shared.support;
+    const bool keeping_clear = s.clearance.priority > 0, nothing_requested = s.holds.carrier_request.isZero();
+    seen.push_back({keeping_clear && nothing_requested && g.edge_distance >= g.centre_distance,
+                    s.agents.shared.carriers_reach, s.agents.step});
+  };
+  const Episode e = hrp2.run(task, EpisodeOptions{}, {}, observe);
+  EXPECT_EQ(e.outcome, Outcome::reached);
+  const std::vector<char>& carriers = stance_controller(hrp2.robot, hrp2.q0, hrp2.robot.default_gains).holds.carries_hips;
+  int checked = 0;
+  for (std::size_t k = 1; k < seen.size(); ++k) {
+    if (!seen[k - 1].only_balance_asked || seen[k].carriers_reach) continue;
+    ++checked;
+    double others = 0;
+    for (int i = 0; i < hrp2.robot.model.size(); ++i) {
+      if (carriers[i]) EXPECT_EQ(seen[k].step[i], 0.0) << hrp2.robot.model.joints[i].name << " in cycle " << k - 1;
+      else others = std::max(others, std::abs(seen[k].step[i]));
+    }
+    EXPECT_GT(others, 0.0) << "cycle " << k - 1;  // the arm and the chest keep clear
+  }
+  EXPECT_GT(checked, 20);
 }
 
 // The held-out table task: the arm and the chest alone bring the hand down on the table top,

@@ -1,11 +1,12 @@
 // The target's share of an agent's step (controller.cpp, target_share): min(1, D1 / (z D2)) in
-// place of eq. 4's D1 / (D1 + D2), z the shared balance zone (1 until the hand stalls). Checked on every agent, with the support polygon of the stance but no
-// held foot (the hold reshapes the hips' step: hold_test's business), against eq. 4 written out
-// here from the sensed gradients and the support geometry of the COM, with the clearance objective
-// taking its part lambda of the target's share where HRP-2's bodies come near each other
-// (clearance.hpp), and within every joint's speed limit times the cycle's speed share. The
-// joints may speed up at once here: every trial is a first step from rest, which the acceleration
-// limit (acceleration_test.cpp) would hold to a_max T^2.
+// place of eq. 4's D1 / (D1 + D2), z the shared balance zone (1 until the hand stalls). Checked on
+// every agent, with the support polygon of the stance but no held foot (the hold reshapes the
+// hips' step: hold_test's business), against eq. 4 written out here from the sensed gradients and
+// the support geometry of the COM, with the clearance objective taking its part lambda of the
+// target's share, or of lambda where that is larger, where HRP-2's bodies come near each other
+// (clearance.hpp), and within every joint's speed limit times the cycle's speed share. The joints
+// may speed up at once here: every trial is a first step from rest, which the acceleration limit
+// (acceleration_test.cpp) would hold to a_max T^2.
 #include "support/no_acceleration_limit.hpp"
 #include "support/random_posture.hpp"
 
@@ -26,7 +27,7 @@ TEST(TargetShare, StepsBlendTheObjectivesByMinOfOneAndD1OverZoneTimesD2) {
   controller.holds = make_holds(model, {});
   std::mt19937 rng{20261214};
   std::mt19937 zone_rng{20261215};  // apart, so that the postures and obstacles stay as they were
-  int blended = 0, target_only = 0, keeping_clear = 0;
+  int blended = 0, target_only = 0, keeping_clear = 0, clear_before_balance = 0;
   for (int trial = 0; trial < 200; ++trial) {
     // Postures between half-sitting and a random one: the COM anywhere from the centre to outside.
     const double w = std::uniform_real_distribution<double>(0.0, 0.6)(rng);
@@ -54,7 +55,7 @@ TEST(TargetShare, StepsBlendTheObjectivesByMinOfOneAndD1OverZoneTimesD2) {
       const JointModel& joint = model.joints[i];
       const double wanted = -share * (1 - lambda) * controller.gains.alpha_target[i] * before.grad_target[i] -
                             (1 - share) * controller.gains.alpha_com[i] * before.grad_com[i] -
-                            share * lambda * controller.clearance.gain * clearance.gradient[i];
+                            std::max(share, lambda) * lambda * controller.clearance.gain * clearance.gradient[i];
       const double reach = speed_share * joint.max_speed * controller.period;
       const double expected = std::clamp(q[i] + std::clamp(wanted, -reach, reach), joint.lower, joint.upper) - q[i];
       EXPECT_NEAR(state.agents.step[i], expected, 1e-12) << model.joints[i].name << " at trial " << trial;
@@ -62,8 +63,10 @@ TEST(TargetShare, StepsBlendTheObjectivesByMinOfOneAndD1OverZoneTimesD2) {
     blended += share > 0 && share < 1;
     target_only += share == 1;
     keeping_clear += lambda > 0 && share > 0;
+    clear_before_balance += lambda > share;
   }
   EXPECT_GT(keeping_clear, 50);
+  EXPECT_GT(clear_before_balance, 10);
   // Both regimes must occur, or the check says nothing about one of them.
   EXPECT_GT(blended, 10);
   EXPECT_GT(target_only, 10);

@@ -231,7 +231,7 @@ void step(const Model& model, const Controller& controller, CycleState& state) {
   const double gamma = a.shared.balance ? target_share(a.shared.support, a.shared.balance_zone) : 1.0;
   const Eigen::VectorXd& speed_gain = state.speed.gain;
   const double clear = state.clearance.priority;
-  const double clearance_weight = gamma * clear * controller.clearance.gain;
+  const double clearance_weight = std::max(gamma, clear) * clear * controller.clearance.gain;
   const bool balance_first = gamma < kBalanceFirstShare;
   a.speed_share = com_speed_share(model, controller, a);
   for (int i = 0; i < model.size(); ++i) {
@@ -244,11 +244,17 @@ void step(const Model& model, const Controller& controller, CycleState& state) {
       continue;
     }
     // K_s,i multiplies alpha_i (section 5.3), hence the whole of eq. 4, before the limits.
-    // A hip carrier waiting for a stall keeps only the balance (let_carriers_reach).
-    const double target_weight = a.shared.carriers_reach || !controller.holds.carries_hips[i] ? gamma * (1 - clear) : 0.0;
+    // A hip carrier waiting for a stall keeps only the balance (let_carriers_reach): neither the
+    // target nor the clearance objective moves it yet. Where the hand starts inside an obstacle's
+    // zone (a bar beside it) the waiting right knee and ankle took the clearance step alone, the
+    // whole body swung away; once they joined, their target, clearance and balance parts
+    // cancelled to a tenth of each, and the held left leg followed their changing sum: 19 of the
+    // 34 joint turns of that 1.6 s episode, and the default gains' one episode beyond the bounds.
+    const bool waits = controller.holds.carries_hips[i] && !a.shared.carriers_reach;
+    const double target_weight = waits ? 0.0 : gamma * (1 - clear);
     const double target_part = -target_weight * speed_gain[i] * controller.gains.alpha_target[i] * a.grad_target[i];
     const double com_part = -(1 - gamma) * speed_gain[i] * controller.gains.alpha_com[i] * a.grad_com[i];
-    const double clearance_part = -clearance_weight * state.clearance.gradient[i];
+    const double clearance_part = waits ? 0.0 : -clearance_weight * state.clearance.gradient[i];
     // The held legs' request to keep off their limits (hold.hpp, ask_carriers), for hip carriers,
     // paced by K_s,i as the objectives are: under speed control every motion is the speed law's to
     // scale. Left out under speed control before the distributed law scaled the hand's motion as

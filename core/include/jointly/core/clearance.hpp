@@ -19,15 +19,20 @@
 //     and its subtree's message only. For a self-collision pair, f and -f act along the line of
 //     their witness points, so an agent that carries both bodies gets nothing from the pair.
 //
-// The blend (controller.hpp's step): balance keeps its share 1 - beta (beta = min(1, D1/D2), the
-// target's share), and the clearance takes the part lambda of the target's share beta:
+// The blend (controller.hpp's step): balance keeps its share 1 - beta (beta, the target's share:
+// controller.cpp's target_share), and the clearance takes the part lambda of the target's share
+// beta, or of lambda where that is larger:
 //     dq_i = -beta (1 - lambda) alpha_target,i dE_target/dq_i - (1 - beta) alpha_com,i dE_com/dq_i
-//            - beta lambda alpha_clearance dE/dq_i,
+//            - max(beta, lambda) lambda alpha_clearance dE/dq_i,
 // (the agent's own damping, controller.hpp, scales the target and clearance parts together),
 // lambda = smoothstep((d_influence - d_min) / (d_influence - d_safe)) in [0, 1], from the smallest
 // clearance d_min (shared by the root like gamma): 0 while every body is further than d_influence
 // from everything (the old controller, bit for bit), 1 once d_min is below d_safe, which is
 // before contact. lambda is continuous in d_min (and d_min in q), so the blend does not switch.
+// The max keeps two bodies from meeting near the support edge: with beta alone, an obstacles
+// champion's COM 5 mm from the edge (beta 0.03) left the clearance 3 % of its pull, and the
+// balance part drove the left forearm into the waist (a held-out task ended `collided`). The
+// speed share (controller.hpp) still keeps the COM inside, to first order.
 #pragma once
 
 #include <jointly/core/collision.hpp>

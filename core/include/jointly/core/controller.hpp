@@ -110,7 +110,8 @@ inline constexpr double kCarrierStallSpeed = 0.02;  // m/s
 
 // Eq. 4 for every agent that is neither locked nor in a held leg, multiplied by the agent's speed
 // coefficient K_s,i (1 without speed control), with the clearance objective taking the part lambda
-// of the target's share (clearance.hpp; not multiplied by K_s,i: keeping clear is not slowed down),
+// of the target's share, or of lambda where that is larger (clearance.hpp; not multiplied by
+// K_s,i: keeping clear is not slowed down),
 // bounded by its position limits, by its speed limit times the cycle's speed share
 // (AgentData::speed_share: D1 over how far all the free agents at their speed limits together
 // could carry the COM's floor projection in a cycle, at most 1) and, without hand speed control,
