@@ -110,14 +110,13 @@ inline constexpr double kCarrierStallSpeed = 0.02;  // m/s
 
 // Eq. 4 for every agent that is neither locked nor in a held leg, multiplied by the agent's speed
 // coefficient K_s,i (1 without speed control), with the clearance objective taking the part lambda
-// of the target's share, or of lambda where that is larger (clearance.hpp; not multiplied by
-// K_s,i: keeping clear is not slowed down),
-// bounded by its position limits, by its speed limit times the cycle's speed share
-// (AgentData::speed_share: D1 over how far all the free agents at their speed limits together
-// could carry the COM's floor projection in a cycle, at most 1) and, without hand speed control,
-// by its acceleration limit: the step grows by at most max_acceleration T^2 over the agent's own
-// last step in the same direction, and a step against it starts from rest; slowing down is free
-// (AgentData::step_low and step_high hold the interval). So near the support edge no step
+// of the target's share, or of lambda where that is larger (clearance.hpp; not multiplied by K_s,i:
+// keeping clear is not slowed down), bounded by its position limits, by its speed limit times the
+// cycle's speed share (AgentData::speed_share: D1 over how far all the free agents at their speed
+// limits together could carry the COM's floor projection in a cycle, at most 1) and, without hand
+// speed control, by its acceleration limit: the step grows by at most max_acceleration T^2 over the
+// agent's own last step in the same direction, and a step against it starts from rest; slowing down
+// is free (AgentData::step_low and step_high hold the interval). So near the support edge no step
 // of all the agents together can carry the COM over it, to first order; each agent reads the
 // shared D1 and the shared sum of the agents' own reaches, and nothing else of the others.
 // The target's share is min(1, D1 / (z D2)) instead of gamma = D1 / (D1 + D2) (from the shared D1,
