@@ -153,7 +153,9 @@ TEST(SupportLeg, AWaitingLegLeavesTheClearanceToTheOtherAgents) {
   Task task = point_task(Vec3(0.3, -0.1, 0.9));
   task.obstacles.push_back(capsule(Vec3(0.1, -0.3, 0.8), Vec3(0.3, -0.1, 0.7), 0.03));
   struct Seen {
-    bool only_balance_asked = false;  // by what sense() saw, for the step that follows
+    // By what sense() saw, for the step that follows: the balance part is 0 and the legs ask
+    // nothing, so only the clearance could move a waiting carrier.
+    bool only_clearance_would_ask = false;
     bool carriers_reach = false;      // after the step before
     Eigen::VectorXd step;             // the step before
   };
@@ -169,7 +171,7 @@ TEST(SupportLeg, AWaitingLegLeavesTheClearanceToTheOtherAgents) {
   const std::vector<char>& carriers = stance_controller(hrp2.robot, hrp2.q0, hrp2.robot.default_gains).holds.carries_hips;
   int checked = 0;
   for (std::size_t k = 1; k < seen.size(); ++k) {
-    if (!seen[k - 1].only_balance_asked || seen[k].carriers_reach) continue;
+    if (!seen[k - 1].only_clearance_would_ask || seen[k].carriers_reach) continue;
     ++checked;
     double others = 0;
     for (int i = 0; i < hrp2.robot.model.size(); ++i) {
