@@ -94,6 +94,28 @@ TEST_F(TaskCli, AnObstacleEpisodeRecordsTheRobotsShapesAtItsClosestApproach) {
   EXPECT_LT(clearance, 0.06);  // near enough for the avoidance to act
 }
 
+// A sphere around the hand where it starts: the episode ends at cycle 0, and reach says why.
+TEST_F(TaskCli, ATaskWhoseObstacleOverlapsTheStartPostureSaysSo) {
+  const std::string out = (dir / "start.json").string();
+  ASSERT_EQ(run("reach --target 0.3 -0.3 0.8 --max-cycles 1 --out " + out).status, 0);
+  const nlohmann::json hand = nlohmann::json::parse(slurp(out))["trace"][0]["hand"];
+  auto task_with_sphere_at = [&](double dz) {
+    return R"({"waypoints": [[0.3, -0.3, 0.8]], "obstacles": [{"kind": "sphere", "centre": [)" + hand[0].dump() +
+           ", " + hand[1].dump() + ", " + std::to_string(hand[2].get<double>() + dz) + R"(], "radius": 0.03}]})";
+  };
+  const std::string overlapping = file("overlap.json", task_with_sphere_at(0));
+  const nlohmann::json j = reach_json("--task " + overlapping);
+  EXPECT_EQ(j["outcome"], "collided");
+  EXPECT_EQ(j["cycles"], 0);
+  EXPECT_LT(j["min_clearance_obstacles"].get<double>(), 0);
+  const CliResult r = run("reach --task " + overlapping);
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("overlaps an obstacle in its start posture"), std::string::npos) << r.out;
+  const CliResult clear = run("reach --task " + file("clear.json", task_with_sphere_at(0.5)));  // 50 cm above
+  EXPECT_EQ(clear.status, 0) << clear.err;
+  EXPECT_EQ(clear.out.find("start posture"), std::string::npos) << clear.out;
+}
+
 TEST_F(TaskCli, ATaskFileAndATargetAreOneOrTheOther) {
   expect_rejected("reach --task " + file("line.json", kLine) + " --target 0.3 -0.3 0.8", {"--task", "--target"});
   expect_rejected("reach", {"--target", "--task"});

@@ -206,8 +206,12 @@ void run(ReachCommand c) {
     return;
   }
   std::cout << "outcome " << summary["outcome"].get<std::string>() << " after " << e.cycles << " cycles ("
-            << e.cycles * controller.period << " s)\n"
-            << "final distance " << e.final_distance << " m, max foot slip " << e.max_foot_slip
+            << e.cycles * controller.period << " s)\n";
+  // A task whose obstacle overlaps the robot where it stands ends before the agents take a step.
+  if (e.outcome == Outcome::collided && e.cycles == 0)
+    std::cout << "the robot overlaps " << (e.min_clearance_obstacles < 0 ? "an obstacle" : "itself")
+              << " in its start posture: no step was taken\n";
+  std::cout << "final distance " << e.final_distance << " m, max foot slip " << e.max_foot_slip
             << " m, min support margin " << e.min_support_margin << " m\n"
             << "the held leg vetoed part of the step in " << e.vetoed_cycles << " cycles; stall detours "
             << e.detours << "\n"
