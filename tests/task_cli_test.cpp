@@ -100,8 +100,9 @@ TEST_F(TaskCli, ATaskWhoseObstacleOverlapsTheStartPostureSaysSo) {
   ASSERT_EQ(run("reach --target 0.3 -0.3 0.8 --max-cycles 1 --out " + out).status, 0);
   const nlohmann::json hand = nlohmann::json::parse(slurp(out))["trace"][0]["hand"];
   auto task_with_sphere_at = [&](double dz) {
-    return R"({"waypoints": [[0.3, -0.3, 0.8]], "obstacles": [{"kind": "sphere", "centre": [)" + hand[0].dump() +
-           ", " + hand[1].dump() + ", " + std::to_string(hand[2].get<double>() + dz) + R"(], "radius": 0.03}]})";
+    const nlohmann::json centre = {hand[0], hand[1], hand[2].get<double>() + dz};
+    const nlohmann::json sphere = {{"kind", "sphere"}, {"centre", centre}, {"radius", 0.03}};
+    return nlohmann::json{{"waypoints", {{0.3, -0.3, 0.8}}}, {"obstacles", {sphere}}}.dump();
   };
   const std::string overlapping = file("overlap.json", task_with_sphere_at(0));
   const nlohmann::json j = reach_json("--task " + overlapping);
