@@ -186,8 +186,18 @@ TEST_F(Evolve, CompareCountsTheEpisodesWithinTheChatterBoundsAsReachMeasuresThem
     EXPECT_EQ(table["chatter_bounds"]["worst_joint"].get<double>(), std::stod(std::to_string(worst_bound)));
     return table["rows"][0]["within_chatter_bounds"].get<int>();
   };
-  const double loose_mean = mean_largest + 1;
-  EXPECT_EQ(within(loose_mean, 0.5 * (sorted[0] + sorted[1])), 1);
+  const double loose_mean = mean_largest + 1, cut = 0.5 * (sorted[0] + sorted[1]);
+  EXPECT_EQ(within(loose_mean, cut), 1);
+  // Its JSON lists each episode as reach measured it, in the scenario's order.
+  const auto episodes = nlohmann::json::parse(slurp(dir / "bounds.json"))["rows"][0]["per_episode"];
+  ASSERT_EQ(episodes.size(), targets.size());
+  for (std::size_t k = 0; k < targets.size(); ++k) {
+    EXPECT_EQ(episodes[k]["outcome"], "reached");
+    EXPECT_TRUE(episodes[k]["failed"].empty());
+    EXPECT_NEAR(episodes[k]["chatter_worst_joint"].get<double>(), worst[k], 1e-9) << targets[k];
+    EXPECT_EQ(episodes[k]["within_chatter_bounds"].get<bool>(), worst[k] < cut) << targets[k];
+  }
+  EXPECT_NEAR(episodes[1]["target"][2].get<double>(), 0.05, 1e-12);
   EXPECT_EQ(within(loose_mean, sorted[2] + 1), 3);
   EXPECT_EQ(within(1e-3, sorted[2] + 1), 0);  // every episode turns some joint back: the mean bound counts too
   expect_rejected("compare default --scenario " + scenario + " --chatter-bounds 0.5", {"--chatter-bounds"});

@@ -1,6 +1,7 @@
 // `jointly compare`: several gain sets under every metric on one scenario (by default the
 // held-out one that no preset trains on), as a table, JSON and CSV, with how many episodes each
-// reached within given chatter bounds (by default the presets': issue 6's goal is every one).
+// reached within given chatter bounds (by default the presets': issue 6's goal is every one). The
+// JSON also lists every episode of every gain set, so that a miss can be found and run again.
 #include "cli_common.hpp"
 
 #include <jointly/core/error.hpp>
@@ -44,9 +45,31 @@ struct Row {
   std::string name;
   Evaluation evaluation;
   int within_bounds = 0;  // episodes reached with their chatter within both bounds
+  std::vector<EpisodeResult> episodes;  // in the evaluator's order
 };
 
-Json row_json(const Row& r) {
+bool within(const EpisodeResult& r, const ChatterBounds& bounds) {
+  return r.outcome == Outcome::reached && bounds.excess(r.metrics) == 0;
+}
+
+// One episode as `reach --json` would name and measure it: its target (the last waypoint), how
+// many waypoints and obstacles its task has, the joints failed in it, and how it ended.
+Json episode_json(const Model& model, const EpisodeSpec& spec, const EpisodeResult& r, const ChatterBounds& bounds) {
+  Json failed = Json::array();
+  for (int i : spec.failed) failed.push_back(model.joints[i].name);
+  return {{"target", json_of(spec.task.target())},
+          {"waypoints", spec.task.waypoints.size()},
+          {"obstacles", spec.task.obstacles.size()},
+          {"failed", failed},
+          {"outcome", outcome_name(r.outcome)},
+          {"final_distance", r.final_distance},
+          {"time_s", r.metrics.time},
+          {"chatter", r.metrics.chatter},
+          {"chatter_worst_joint", r.metrics.chatter_worst_joint},
+          {"within_chatter_bounds", within(r, bounds)}};
+}
+
+Json row_json(const Model& model, const std::vector<EpisodeSpec>& specs, const ChatterBounds& bounds, const Row& r) {
   const Evaluation& e = r.evaluation;
   Json j = {{"name", r.name},
             {"episodes", e.episodes},
@@ -56,6 +79,8 @@ Json row_json(const Row& r) {
             {"metrics", metrics_json(e.mean)},
             {"largest_metrics", metrics_json(e.largest)}};
   put_collisions(j, e);
+  Json& per_episode = j["per_episode"] = Json::array();
+  for (std::size_t k = 0; k < r.episodes.size(); ++k) per_episode.push_back(episode_json(model, specs[k], r.episodes[k], bounds));
   return j;
 }
 
@@ -164,16 +189,15 @@ void run(const CompareCommand& c) {
   });
   for (std::size_t k = 0; k < rows.size(); ++k) {
     const auto first = results.begin() + static_cast<std::ptrdiff_t>(k * per_row);
-    const std::vector<EpisodeResult> mine(first, first + static_cast<std::ptrdiff_t>(per_row));
-    rows[k].evaluation = evaluator.aggregate(mine);
-    for (const EpisodeResult& r : mine)
-      rows[k].within_bounds += r.outcome == Outcome::reached && bounds.excess(r.metrics) == 0;
+    rows[k].episodes.assign(first, first + static_cast<std::ptrdiff_t>(per_row));
+    rows[k].evaluation = evaluator.aggregate(rows[k].episodes);
+    for (const EpisodeResult& r : rows[k].episodes) rows[k].within_bounds += within(r, bounds);
   }
   if (!c.out.empty()) {
     Json j = {{"scenario", scenario_json(scenario)}, {"rows", Json::array()}};
     if (c.heldout_seed) j["heldout_seed"] = *c.heldout_seed;
     j["chatter_bounds"] = {{"mean", bounds.mean}, {"worst_joint", bounds.worst_joint}};
-    for (const Row& r : rows) j["rows"].push_back(row_json(r));
+    for (const Row& r : rows) j["rows"].push_back(row_json(robot.model, evaluator.episodes(), bounds, r));
     const std::string json_path = base.string() + ".json";
     write_files_atomically({{json_path, json_output_text(j, json_path)}, {base.string() + ".csv", csv(rows)}});
   }
