@@ -121,11 +121,12 @@ TEST(SupportLeg, TrajectoryPresetsAreFollowedWithLessChatter) {
   }
 }
 
-// Round obstacles the leg waits too: on the 15 preset obstacle tasks every episode is still
-// reached and within issue 6's bounds, where the paper's law (as every obstacle task ran before)
-// leaves three beyond.
+// Round obstacles the leg waits too: on the 28 preset obstacle tasks, with the bodies kept apart
+// as `reach` and the presets keep them, every episode is still reached and within issue 6's
+// bounds, where the paper's law (as every obstacle task ran before) leaves three beyond.
 TEST(SupportLeg, ObstacleTasksAreReachedWithLessChatterThanWithThePapersLaw) {
-  const Robot &waiting = testing::hrp2().robot, &always = testing::hrp2_paper_leg().robot;
+  Robot waiting = testing::hrp2().robot, always = testing::hrp2_paper_leg().robot;
+  waiting.self_collision = always.self_collision = true;
   const auto beyond = [](const EpisodeResult& r) { return r.metrics.chatter > 0.5 || r.metrics.chatter_worst_joint > 3.0; };
   int beyond_waiting = 0, beyond_with_the_papers_law = 0;
   for (const char* name : {"hrp2_obstacles_train.json", "hrp2_obstacles_heldout.json"}) {
