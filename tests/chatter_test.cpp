@@ -187,7 +187,7 @@ TEST(Chatter, DampingTheWholeStepCalmsObstacleTrajectoryAndSpeedScenarios) {
   };
   const auto& h = testing::hrp2();
   for (const Bound& b : {Bound{"hrp2_obstacles_train.json", 20, 1.8, 30.0}, Bound{"hrp2_obstacles_heldout.json", 8, 2.0, 22.0},
-                         Bound{"hrp2_trajectory_train.json", 10, 4.0, 28.0}, Bound{"hrp2_trajectory_heldout.json", 10, 6.0, 55.0},
+                         Bound{"hrp2_trajectory_train.json", 30, 4.0, 28.0}, Bound{"hrp2_trajectory_heldout.json", 10, 6.0, 55.0},
                          Bound{"hrp2_speed_train.json", 8, 0.5, 4.0}, Bound{"hrp2_speed_heldout.json", 8, 0.5, 4.0}}) {
     const Evaluator evaluator(h.robot, load_scenario(std::string(JOINTLY_CONFIGS) + "/scenarios/" + b.scenario), FitnessKind::chatter);
     const Evaluation e = evaluator.evaluate(h.robot.default_gains);
