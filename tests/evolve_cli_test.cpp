@@ -163,6 +163,7 @@ TEST_F(Evolve, CompareCountsTheEpisodesWithinTheChatterBoundsAsReachMeasuresThem
   // between their worst joints make compare's count the number of episodes below the cut.
   const std::vector<std::string> targets = {"0.3 -0.3 0.8", "0.25 -0.15 0.05", "0.35 -0.35 0.55"};
   std::vector<double> worst;
+  std::vector<nlohmann::json> worst_joint;  // its name and reversals
   double mean_largest = 0;
   for (const std::string& t : targets) {
     const CliResult r = run("reach --target " + t + " --max-cycles 2000 --json");
@@ -170,6 +171,7 @@ TEST_F(Evolve, CompareCountsTheEpisodesWithinTheChatterBoundsAsReachMeasuresThem
     const auto summary = nlohmann::json::parse(r.out);
     ASSERT_EQ(summary["outcome"], "reached") << t;
     worst.push_back(summary["chatter_worst_joint"].get<double>());
+    worst_joint.push_back({summary["chatter_worst_joint_name"], summary["chatter_worst_joint_reversals"]});
     mean_largest = std::max(mean_largest, summary["chatter"].get<double>());
   }
   std::vector<double> sorted = worst;
@@ -195,6 +197,8 @@ TEST_F(Evolve, CompareCountsTheEpisodesWithinTheChatterBoundsAsReachMeasuresThem
     EXPECT_EQ(episodes[k]["outcome"], "reached");
     EXPECT_TRUE(episodes[k]["failed"].empty());
     EXPECT_NEAR(episodes[k]["chatter_worst_joint"].get<double>(), worst[k], 1e-9) << targets[k];
+    EXPECT_EQ(nlohmann::json({episodes[k]["chatter_worst_joint_name"], episodes[k]["chatter_worst_joint_reversals"]}),
+              worst_joint[k]) << targets[k];
     EXPECT_EQ(episodes[k]["within_chatter_bounds"].get<bool>(), worst[k] < cut) << targets[k];
   }
   EXPECT_NEAR(episodes[1]["target"][2].get<double>(), 0.05, 1e-12);

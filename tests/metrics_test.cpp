@@ -134,6 +134,9 @@ TEST(Metrics, ChatterCountsReversalsOfSignificantSteps) {
   const double seconds = a.size() * kPeriod;
   EXPECT_NEAR(recorder.metrics().chatter_worst_joint, 7 / seconds, 1e-9);  // joint b: 175 per second
   EXPECT_NEAR(recorder.metrics().chatter, (2 + 7 + 2 + 0) / 4.0 / seconds, 1e-9);
+  EXPECT_EQ(recorder.worst_reversing_joint().joint, 1);  // b
+  EXPECT_EQ(recorder.worst_reversing_joint().reversals, 7);
+  EXPECT_EQ(MetricsRecorder(model, kPeriod, point_task(Vec3::Zero())).worst_reversing_joint().joint, -1);
 }
 
 TEST(Metrics, AMonotoneMotionHasNoChatter) {

@@ -71,7 +71,8 @@ EpisodeResult Evaluator::run(const Gains& gains, const EpisodeSpec& episode) con
   MetricsRecorder recorder(robot_.model, controller.period, episode.task);
   const Episode e = run_episode(robot_.model, controller, q0_, episode.task, scenario_.episode,
                                 [&recorder](const CycleState& s) { recorder.observe(s); });
-  return {e.outcome, e.final_distance, recorder.metrics(), std::min(e.min_clearance_obstacles, e.min_clearance_self)};
+  return {e.outcome, e.final_distance, recorder.metrics(), std::min(e.min_clearance_obstacles, e.min_clearance_self),
+          recorder.worst_reversing_joint()};
 }
 
 Evaluation Evaluator::evaluate(const Gains& gains) const {
@@ -129,6 +130,11 @@ Json metrics_json(const MotionMetrics& m) {
           {"chatter", m.chatter},
           {"chatter_worst_joint", m.chatter_worst_joint},
           {"speed_error_mps", m.speed_error}};
+}
+
+void put_worst_reversing_joint(Json& j, const Model& model, const WorstReversingJoint& w) {
+  j["chatter_worst_joint_name"] = w.joint < 0 ? Json(nullptr) : Json(model.joints[w.joint].name);
+  j["chatter_worst_joint_reversals"] = w.reversals;
 }
 
 MotionMetrics metrics_from_json(const Json& j, const std::string& where) {

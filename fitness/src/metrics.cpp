@@ -102,6 +102,13 @@ MotionMetrics MetricsRecorder::metrics() const {
   return m;
 }
 
+WorstReversingJoint MetricsRecorder::worst_reversing_joint() const {
+  WorstReversingJoint w;
+  for (int i = 0; i < reversals_.size(); ++i)
+    if (reversals_[i] > w.reversals) w = {i, static_cast<int>(reversals_[i])};
+  return w;
+}
+
 void MetricsRecorder::observe_speed(const CycleState& state) {
   if (!state.speed.active) return;
   const double step_start = (cycles_seen_ - 1) * period_;  // of the step that the shared velocity measured

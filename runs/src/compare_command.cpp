@@ -57,16 +57,18 @@ bool within(const EpisodeResult& r, const ChatterBounds& bounds) {
 Json episode_json(const Model& model, const EpisodeSpec& spec, const EpisodeResult& r, const ChatterBounds& bounds) {
   Json failed = Json::array();
   for (int i : spec.failed) failed.push_back(model.joints[i].name);
-  return {{"target", json_of(spec.task.target())},
-          {"waypoints", spec.task.waypoints.size()},
-          {"obstacles", spec.task.obstacles.size()},
-          {"failed", failed},
-          {"outcome", outcome_name(r.outcome)},
-          {"final_distance", r.final_distance},
-          {"time_s", r.metrics.time},
-          {"chatter", r.metrics.chatter},
-          {"chatter_worst_joint", r.metrics.chatter_worst_joint},
-          {"within_chatter_bounds", within(r, bounds)}};
+  Json j = {{"target", json_of(spec.task.target())},
+            {"waypoints", spec.task.waypoints.size()},
+            {"obstacles", spec.task.obstacles.size()},
+            {"failed", failed},
+            {"outcome", outcome_name(r.outcome)},
+            {"final_distance", r.final_distance},
+            {"time_s", r.metrics.time},
+            {"chatter", r.metrics.chatter},
+            {"chatter_worst_joint", r.metrics.chatter_worst_joint},
+            {"within_chatter_bounds", within(r, bounds)}};
+  put_worst_reversing_joint(j, model, r.worst_joint);
+  return j;
 }
 
 Json row_json(const Model& model, const std::vector<EpisodeSpec>& specs, const ChatterBounds& bounds, const Row& r) {

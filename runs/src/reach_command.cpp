@@ -3,6 +3,7 @@
 
 #include <jointly/core/episode.hpp>
 #include <jointly/core/error.hpp>
+#include <jointly/fitness/fitness.hpp>
 #include <jointly/fitness/metrics.hpp>
 #include <jointly/fitness/scenario.hpp>
 #include <jointly/fitness/task_file.hpp>
@@ -70,7 +71,8 @@ SpeedProfile speed_profile_of(const SpeedOptions& o) {
   return p;
 }
 
-Json summary_json(const Robot& robot, const Task& task, const Episode& e, const MotionMetrics& m) {
+Json summary_json(const Robot& robot, const Task& task, const Episode& e, const MotionMetrics& m,
+                  const WorstReversingJoint& worst) {
   Json j = {{"robot", robot.model.name},
             {"target", json_of(task.target())},
             {"outcome", outcome_name(e.outcome)},
@@ -87,6 +89,7 @@ Json summary_json(const Robot& robot, const Task& task, const Episode& e, const 
             {"mean_path_deviation", m.mean_path_deviation},
             {"chatter", m.chatter},
             {"chatter_worst_joint", m.chatter_worst_joint}};
+  put_worst_reversing_joint(j, robot.model, worst);
   put_clearance(j, "min_clearance_obstacles", e.min_clearance_obstacles);
   put_clearance(j, "min_clearance_self", e.min_clearance_self);
   if (task.speed.shape != SpeedProfile::Shape::none) {
@@ -189,7 +192,7 @@ void run(ReachCommand c) {
   const Episode e = run_episode(robot.model, controller, q0, task, c.episode,
                                 [&recorder](const CycleState& s) { recorder.observe(s); });
   const MotionMetrics& m = recorder.metrics();
-  Json summary = summary_json(robot, task, e, m);
+  Json summary = summary_json(robot, task, e, m, recorder.worst_reversing_joint());
   if (!c.out_file.empty()) {
     Json full = summary;
     full["task"] = task_json(task);
@@ -215,7 +218,10 @@ void run(ReachCommand c) {
             << " m, min support margin " << e.min_support_margin << " m\n"
             << "the held leg vetoed part of the step in " << e.vetoed_cycles << " cycles; stall detours "
             << e.detours << "\n"
-            << "chatter " << m.chatter << " reversals/s per joint, worst joint " << m.chatter_worst_joint << "/s\n";
+            << "chatter " << m.chatter << " reversals/s per joint, worst joint " << m.chatter_worst_joint << "/s";
+  if (const WorstReversingJoint w = recorder.worst_reversing_joint(); w.joint >= 0)
+    std::cout << " (" << robot.model.joints[w.joint].name << ", " << w.reversals << " reversals in " << m.time << " s)";
+  std::cout << "\n";
   if (std::isfinite(e.min_clearance_obstacles) || std::isfinite(e.min_clearance_self))
     std::cout << "min clearance to obstacles " << e.min_clearance_obstacles << " m, between the robot's bodies "
               << e.min_clearance_self << " m\n";

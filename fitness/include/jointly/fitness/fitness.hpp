@@ -43,6 +43,7 @@ struct EpisodeResult {
   // (infinity: nothing measured). Not a MotionMetrics field: it aggregates by its minimum, not
   // by a mean.
   double min_clearance = std::numeric_limits<double>::infinity();
+  WorstReversingJoint worst_joint;
 };
 
 // Issue 6's bounds on joint chatter, in reversals per joint per second: the mean over the joints
@@ -109,6 +110,8 @@ class Evaluator {
 };
 
 Json metrics_json(const MotionMetrics& m);
+// Adds {"chatter_worst_joint_name": its name (null: no joint reversed), "chatter_worst_joint_reversals": n}.
+void put_worst_reversing_joint(Json& j, const Model& model, const WorstReversingJoint& w);
 // The inverse of metrics_json: every key required, every number finite; `where` names the object.
 MotionMetrics metrics_from_json(const Json& j, const std::string& where);
 // {"time": f, "distance": f, "energy": f, "deviation": f, "chatter": f, "speed_error": f}: the

@@ -46,6 +46,14 @@ struct MotionMetrics {
   double speed_error = 0;
 };
 
+// The joint that reverses most in an episode (the first of equals, in the model's order) and how
+// many times it reverses: the count behind chatter_worst_joint, so that 4 per second in a 0.5 s
+// episode reads as the two turns it is. joint is -1 when no joint reverses.
+struct WorstReversingJoint {
+  int joint = -1;
+  int reversals = 0;
+};
+
 inline constexpr double kChatterStep = 1e-4;  // rad (or m) per cycle: smaller steps are not chatter
 inline constexpr double kSpeedSettling = 0.2;  // s: the speed error leaves out the start
 
@@ -75,6 +83,7 @@ class MetricsRecorder {
   MetricsRecorder(const Model& model, double period, const Task& task);
   void observe(const CycleState& state);
   MotionMetrics metrics() const;  // of the states observed so far
+  WorstReversingJoint worst_reversing_joint() const;  // so far
 
  private:
   void count_reversals(const Eigen::VectorXd& q);  // needs previous_q_
