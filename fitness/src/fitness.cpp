@@ -133,7 +133,7 @@ Json metrics_json(const MotionMetrics& m) {
 }
 
 void put_worst_reversing_joint(Json& j, const Model& model, const WorstReversingJoint& w) {
-  j["chatter_worst_joint_name"] = w.joint < 0 ? Json(nullptr) : Json(model.joints[w.joint].name);
+  if (w.joint >= 0) j["chatter_worst_joint_name"] = model.joints[w.joint].name;
   j["chatter_worst_joint_reversals"] = w.reversals;
 }
 

@@ -110,7 +110,8 @@ class Evaluator {
 };
 
 Json metrics_json(const MotionMetrics& m);
-// Adds {"chatter_worst_joint_name": its name (null: no joint reversed), "chatter_worst_joint_reversals": n}.
+// Adds {"chatter_worst_joint_name": its name, "chatter_worst_joint_reversals": n}; the name only
+// where a joint reversed (as put_collisions() leaves out what was not measured).
 void put_worst_reversing_joint(Json& j, const Model& model, const WorstReversingJoint& w);
 // The inverse of metrics_json: every key required, every number finite; `where` names the object.
 MotionMetrics metrics_from_json(const Json& j, const std::string& where);
