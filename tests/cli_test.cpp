@@ -86,8 +86,8 @@ TEST_F(Cli, ReachWritesTheEpisode) {
   EXPECT_NEAR(summary["chatter"].get<double>(), std::accumulate(reversals.begin(), reversals.end(), 0) / 30.0 / seconds, 1e-9);
   const auto most = std::max_element(reversals.begin(), reversals.end());  // the first of equals
   EXPECT_NEAR(summary["chatter_worst_joint"].get<double>(), *most / seconds, 1e-9);
-  EXPECT_EQ(summary["chatter_worst_joint_reversals"].get<int>(), *most);
-  EXPECT_EQ(summary["chatter_worst_joint_name"], episode["joints"][most - reversals.begin()]);
+  EXPECT_EQ(summary.at("chatter_worst_joint_reversals").get<int>(), *most);
+  EXPECT_EQ(summary.at("chatter_worst_joint_name"), episode["joints"][most - reversals.begin()]);
   EXPECT_GT(summary["chatter"].get<double>(), 0.0);  // the floor target turns some joints
 }
 

@@ -171,7 +171,7 @@ TEST_F(Evolve, CompareCountsTheEpisodesWithinTheChatterBoundsAsReachMeasuresThem
     const auto summary = nlohmann::json::parse(r.out);
     ASSERT_EQ(summary["outcome"], "reached") << t;
     worst.push_back(summary["chatter_worst_joint"].get<double>());
-    worst_joint.push_back({summary["chatter_worst_joint_name"], summary["chatter_worst_joint_reversals"]});
+    worst_joint.push_back({summary.at("chatter_worst_joint_name"), summary.at("chatter_worst_joint_reversals")});
     mean_largest = std::max(mean_largest, summary["chatter"].get<double>());
   }
   std::vector<double> sorted = worst;
@@ -197,7 +197,7 @@ TEST_F(Evolve, CompareCountsTheEpisodesWithinTheChatterBoundsAsReachMeasuresThem
     EXPECT_EQ(episodes[k]["outcome"], "reached");
     EXPECT_TRUE(episodes[k]["failed"].empty());
     EXPECT_NEAR(episodes[k]["chatter_worst_joint"].get<double>(), worst[k], 1e-9) << targets[k];
-    EXPECT_EQ(nlohmann::json({episodes[k]["chatter_worst_joint_name"], episodes[k]["chatter_worst_joint_reversals"]}),
+    EXPECT_EQ(nlohmann::json({episodes[k].at("chatter_worst_joint_name"), episodes[k].at("chatter_worst_joint_reversals")}),
               worst_joint[k]) << targets[k];
     EXPECT_EQ(episodes[k]["within_chatter_bounds"].get<bool>(), worst[k] < cut) << targets[k];
   }

@@ -192,7 +192,8 @@ void run(ReachCommand c) {
   const Episode e = run_episode(robot.model, controller, q0, task, c.episode,
                                 [&recorder](const CycleState& s) { recorder.observe(s); });
   const MotionMetrics& m = recorder.metrics();
-  Json summary = summary_json(robot, task, e, m, recorder.worst_reversing_joint());
+  const WorstReversingJoint worst = recorder.worst_reversing_joint();
+  Json summary = summary_json(robot, task, e, m, worst);
   if (!c.out_file.empty()) {
     Json full = summary;
     full["task"] = task_json(task);
@@ -219,8 +220,8 @@ void run(ReachCommand c) {
             << "the held leg vetoed part of the step in " << e.vetoed_cycles << " cycles; stall detours "
             << e.detours << "\n"
             << "chatter " << m.chatter << " reversals/s per joint, worst joint " << m.chatter_worst_joint << "/s";
-  if (const WorstReversingJoint w = recorder.worst_reversing_joint(); w.joint >= 0)
-    std::cout << " (" << robot.model.joints[w.joint].name << ", " << w.reversals << " reversals in " << m.time << " s)";
+  if (worst.joint >= 0)
+    std::cout << " (" << robot.model.joints[worst.joint].name << ", " << worst.reversals << " reversals in " << m.time << " s)";
   std::cout << "\n";
   if (std::isfinite(e.min_clearance_obstacles) || std::isfinite(e.min_clearance_self))
     std::cout << "min clearance to obstacles " << e.min_clearance_obstacles << " m, between the robot's bodies "
