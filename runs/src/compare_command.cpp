@@ -175,7 +175,7 @@ void run(const CompareCommand& c) {
   std::vector<Row> rows;
   std::vector<Gains> gains;
   for (const std::string& file : c.gains_files) {
-    rows.push_back({file, {}});
+    rows.emplace_back().name = file;
     gains.push_back(file == "default" ? robot.default_gains : read_gains(robot, file));
   }
   const Evaluator evaluator = judge(robot, scenario, c.heldout_seed);

@@ -43,7 +43,7 @@ struct EpisodeResult {
   // (infinity: nothing measured). Not a MotionMetrics field: it aggregates by its minimum, not
   // by a mean.
   double min_clearance = std::numeric_limits<double>::infinity();
-  WorstReversingJoint worst_joint;
+  WorstReversingJoint worst_joint{};  // an initialiser, so that brace-initialised results may leave it out
 };
 
 // Issue 6's bounds on joint chatter, in reversals per joint per second: the mean over the joints
