@@ -138,6 +138,24 @@ void step_interval(const JointModel& joint, double reach, double period, bool pa
   high = last > 0 ? onwards : back;
 }
 
+// Agent i's step, if it goes the way the target pulls, no larger than the agent could still stop
+// within at its acceleration limit before its own closest approach: the point where the hand,
+// moved along dP/dq_i alone, comes nearest the target, |g_i| eps / |dP/dq_i|^2 rad away (g_i the
+// target gradient of eq. 2, eps the shared target distance). Without it a fast agent sped up at
+// its acceleration limit, asking ever more, until its gradient turned; it stopped at once, and
+// turned back for what it had overshot (README, "Smooth motion"). Only on the way to where the
+// hand stops (SharedState::stops_at_target), and `skip` where braking is off or a speed law or the
+// clearance objective paces the hand; a joint without an acceleration limit can stop at once.
+// Slowing down stays free, so the cap holds at once.
+double braked(double asked, double target_part, const JointModel& joint, const AgentData& a, int i, double period, bool skip) {
+  if (skip || !a.shared.stops_at_target || asked * target_part <= 0 || !std::isfinite(joint.max_acceleration)) return asked;
+  const double lever = a.hand_derivative[i].squaredNorm();
+  if (lever <= 0) return asked;
+  const double to_closest = std::abs(a.grad_target[i]) * a.shared.target_distance / lever;
+  const double cap = std::sqrt(2 * joint.max_acceleration * period * period * to_closest);
+  return std::clamp(asked, -cap, cap);
+}
+
 // Below this target share (the COM within a fifth of its distance to the centre from the edge)
 // the balance part of a step is never damped: there it must answer at once.
 constexpr double kBalanceFirstShare = 0.2;
@@ -270,7 +288,9 @@ void step(const Model& model, const Controller& controller, CycleState& state) {
     const double pull = target_part + clearance_part + legs_request;
     const bool may_hold = !balance_first && !state.speed.active;
     const bool against = may_hold && (pull + com_part) * a.heading[i] < 0;
-    const double asked = damped_step(pull, com_part, balance_first, !against, a.last_asked_step[i], a.step_scale[i]);
+    const double asked = braked(damped_step(pull, com_part, balance_first, !against, a.last_asked_step[i], a.step_scale[i]),
+                                target_part, joint, a, i, controller.period,
+                                !controller.brakes_for_target || state.speed.active || clear > 0);
     step_interval(joint, reach, controller.period, state.speed.active, a.step[i], a.step_low[i], a.step_high[i]);
     a.step[i] = holds_its_turn(controller, against, asked, i, a)
                     ? 0.0

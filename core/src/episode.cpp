@@ -193,6 +193,7 @@ Episode run_episode(const Model& model, const Controller& controller, const Eige
       }
     }
     e.speed_saturated_cycles += state.speed.saturated;
+    state.agents.shared.stops_at_target = !detour && active == last;
     step(model, controller, state);
     e.vetoed_cycles += state.holds.vetoed;
   }

@@ -236,7 +236,7 @@ ProfileSource profile_source(const std::string& robot, const std::optional<std::
   }
   require_object(p.json, p.where,
                  {"name", "urdf", "hand", "soles", "world_posture", "start_posture", "postures", "default_gains", "collision",
-                  "stall_detours", "max_acceleration", "support_leg", "turn_demand"});
+                  "stall_detours", "max_acceleration", "support_leg", "turn_demand", "braking"});
   return p;
 }
 
@@ -276,6 +276,7 @@ Robot load_robot(const std::string& robot_name, const std::optional<std::string>
   if (p.json.contains("support_leg")) robot.carriers_wait_for_stall = support_leg_waits(p.json["support_leg"], key_path(p.where, "support_leg"));
   if (p.json.contains("turn_demand"))
     robot.turn_demand = number_within(p.json["turn_demand"], key_path(p.where, "turn_demand"), 0, kMaxTurnDemand);
+  if (p.json.contains("braking")) robot.brakes_for_target = either(p.json["braking"], key_path(p.where, "braking"), "on", "off");
   return robot;
 }
 

@@ -34,6 +34,7 @@ Controller stance_controller(const Robot& robot, const Eigen::VectorXd& q0, Gain
   c.stall_detours = robot.stall_detours;
   c.carriers_wait_for_stall = robot.carriers_wait_for_stall;
   c.turn_demand = robot.turn_demand;
+  c.brakes_for_target = robot.brakes_for_target;
   c.clearance.self_collision = robot.self_collision;
   return c;
 }

@@ -19,6 +19,9 @@ void add_robot_options(CLI::App& command, RobotOptions& options) {
                      "rad: how much a joint must be asked to step against its last motion before it turns back; 0: at "
                      "once (the paper); default: the profile's")
       ->check(number_from(0, kMaxTurnDemand));
+  command.add_option("--braking", options.braking,
+                     "'on': every joint brakes for the target, no faster on its way than it could stop at its "
+                     "acceleration limit; 'off': it speeds on until its gradient turns (the paper); default: the profile's");
 }
 
 Robot load_robot(const RobotOptions& options) {
@@ -26,6 +29,7 @@ Robot load_robot(const RobotOptions& options) {
   for (const std::string& warning : robot.warnings) std::cerr << "warning: " << warning << "\n";
   if (!options.support_leg.empty()) robot.carriers_wait_for_stall = support_leg_waits(Json(options.support_leg), "--support-leg");
   if (options.turn_demand) robot.turn_demand = *options.turn_demand;
+  if (!options.braking.empty()) robot.brakes_for_target = either(Json(options.braking), "--braking", "on", "off");
   return robot;
 }
 

@@ -16,6 +16,7 @@ struct RobotOptions {
   std::string profile;
   std::string support_leg;  // "always" or "on-stall" (Controller::carriers_wait_for_stall); empty: the profile's
   std::optional<double> turn_demand;  // Controller::turn_demand (rad); none: the profile's
+  std::string braking;  // "on" or "off" (Controller::brakes_for_target); empty: the profile's
 };
 
 void add_robot_options(CLI::App& command, RobotOptions& options);

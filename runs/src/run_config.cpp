@@ -115,7 +115,7 @@ void choose_nsga2(const Json& json, const std::string& where, RunConfig& c) {
 RunConfig parse_run_config(const Json& json, const std::string& where, const std::string& dir) {
   require_object(json, where, {"robot", "profile", "scenario", "fitness", "optimizer", "population", "generations",
                                "gene_bounds", "seed", "threads", "output", "checkpoint_every", "heldout_every",
-                               "migration", "chatter_bounds", "support_leg", "turn_demand", "self_collision"});
+                               "migration", "chatter_bounds", "support_leg", "turn_demand", "braking", "self_collision"});
   RunConfig c;
   c.source = json;
   if (json.contains("robot")) c.robot = robot_relative_to(dir, text(json["robot"], key_path(where, "robot")));
@@ -145,6 +145,7 @@ RunConfig parse_run_config(const Json& json, const std::string& where, const std
   if (json.contains("support_leg")) c.carriers_wait_for_stall = support_leg_waits(json["support_leg"], key_path(where, "support_leg"));
   if (json.contains("turn_demand"))
     c.turn_demand = number_within(json["turn_demand"], key_path(where, "turn_demand"), 0, kMaxTurnDemand);
+  if (json.contains("braking")) c.brakes_for_target = either(json["braking"], key_path(where, "braking"), "on", "off");
   if (json.contains("self_collision")) c.self_collision = either(json["self_collision"], key_path(where, "self_collision"), "on", "off");
   if (c.migration.count > c.ga.population)
     throw InputError(key_path(where, "migration.count") + ": " + std::to_string(c.migration.count) +
@@ -203,6 +204,7 @@ Robot load_robot(const RunConfig& c) {
   Robot robot = load_robot(c.robot, c.profile.empty() ? std::nullopt : std::optional(c.profile));
   if (c.carriers_wait_for_stall) robot.carriers_wait_for_stall = *c.carriers_wait_for_stall;
   if (c.turn_demand) robot.turn_demand = *c.turn_demand;
+  if (c.brakes_for_target) robot.brakes_for_target = *c.brakes_for_target;
   robot.self_collision = c.self_collision;
   return robot;
 }

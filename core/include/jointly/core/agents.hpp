@@ -67,6 +67,9 @@ struct SharedState {
   // Whether the hip carriers (the joints between the root and a held leg: the support leg) pull on
   // the target too, or only keep the balance (controller.hpp). A first cycle puts it back.
   bool carriers_reach = false;
+  // Whether the hand is to stop at the target (the last waypoint), not pass through it on its way
+  // (an earlier waypoint, a path's attractor, a detour). Set by whoever hands out the target.
+  bool stops_at_target = true;
 };
 
 // The approach speed's averaging window, in cycles.

@@ -52,6 +52,10 @@ struct Controller {
   // holds still (step() below). 0: it turns at once, as in the paper.
   double turn_demand = kTurnDemand;
   double longest_turn_hold = kLongestTurnHold;
+  // Whether every agent brakes for the target (step() below): on its way to where the hand stops,
+  // no faster than it could stop at its acceleration limit before its own closest approach to it.
+  // false: it speeds on until its gradient turns, as in the paper.
+  bool brakes_for_target = false;
 };
 
 // Checks that the sizes agree with the model; no agent is locked yet.
@@ -129,10 +133,16 @@ inline constexpr double kCarrierStallSpeed = 0.02;  // m/s
 // a step that flips every cycle, damp themselves out, from what the agent knows of itself); the
 // balance part is left whole where the target's share is below 0.2. A hip carrier adds to its
 // step what the held legs ask of it to keep off their limits (ask_carriers in hold.hpp; not under
-// hand speed control). An agent asked to step against its last motion holds still instead, until
-// the steps so asked since add up to Controller::turn_demand, or for longest_turn_hold at most;
-// not under hand speed control (the speed law paces every step), nor where the target's share is
-// below 0.2 (the balance part must answer at once). An agent's small steps that flip sign at its
+// hand speed control). With Controller::brakes_for_target, a step the target's way is no larger
+// than sqrt(2 max_acceleration T^2 d_i), d_i = |g_i| eps / |dP/dq_i|^2 the agent's own distance to
+// where the hand, moved by it alone, would come nearest the target: it arrives there slowing down,
+// as a joint that cannot stop at once must, instead of speeding on and stopping past it. Each
+// agent reads its own gradient and lever, the shared target distance and whether the hand is to
+// stop there (SharedState::stops_at_target); not under hand speed control nor where the clearance
+// objective acts (lambda > 0: they pace the hand). An agent asked to step against its last motion
+// holds still instead, until the steps so asked since add up to Controller::turn_demand, or for
+// longest_turn_hold at most; not under hand speed control (the speed law paces every step), nor
+// where the target's share is below 0.2 (the balance part must answer at once). An agent's small steps that flip sign at its
 // turning point, or around a balance point of the objectives, never add up (a step asked its own
 // way starts the sum again), while a real turn is asked of it firmly. Then the legs follow
 // (step_holding_feet in hold.hpp: a leg vetoes what it cannot follow). Leaves the frames current,

@@ -33,6 +33,10 @@
 //   "turn_demand": rad, from 0 to 1: how much an agent must be asked to step against its last
 //            motion before it turns back (Controller::turn_demand, controller.hpp); 0 turns at
 //            once, as in the paper; kTurnDemand by default
+//   "braking": "on" | "off": whether the agents brake for the target, no faster on the way to it
+//            than they could stop at their acceleration limits (Controller::brakes_for_target,
+//            controller.hpp), or speed on until their gradients turn, as in the paper; "off" by
+//            default
 // Without a profile, or without soles, the URDF root link is the world frame, the hand (unless
 // named) is the end of the longest chain, and there is no balance objective: a fixed-base arm.
 //
@@ -71,6 +75,7 @@ struct Robot {
   std::vector<Vec3> stall_detours;    // Controller::stall_detours
   bool carriers_wait_for_stall = false;  // Controller::carriers_wait_for_stall
   double turn_demand = kTurnDemand;      // Controller::turn_demand
+  bool brakes_for_target = false;        // Controller::brakes_for_target
   // ClearanceOptions::self_collision of the stance's controllers: off unless a command asks for
   // it (reach by default, compare with --self-collision on, evolve and study where the run config
   // says "self_collision": "on").

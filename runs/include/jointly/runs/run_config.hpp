@@ -44,6 +44,12 @@
 //                                                 step against its last motion before it turns
 //                                                 back (Controller::turn_demand); 0: at once, as
 //                                                 in the paper; default: the robot profile's
+//   "braking": "on" | "off"                       whether every joint brakes for the target, no
+//                                                 faster on its way than it could stop at its
+//                                                 acceleration limit, or speeds on until its
+//                                                 gradient turns, as in the paper
+//                                                 (Controller::brakes_for_target); default: the
+//                                                 robot profile's
 //   "self_collision": "on" | "off"                keep the robot's bodies clear of each other in
 //                                                 every episode, as `reach` does by default
 //                                                 (ClearanceOptions::self_collision); default off
@@ -105,13 +111,14 @@ struct RunConfig {
   ChatterBounds chatter_bounds;  // none unless the config sets them
   std::optional<bool> carriers_wait_for_stall;  // "support_leg"; none: the robot profile's
   std::optional<double> turn_demand;            // rad; none: the robot profile's
+  std::optional<bool> brakes_for_target;        // "braking"; none: the robot profile's
   bool self_collision = false;                  // Robot::self_collision of every episode
   Json source;  // the config as read (scenario inlined), kept in alpha.json
 };
 
 RunConfig read_run_config(const std::string& path);
-// The config's robot ("robot", "profile"), with its support leg and turn demand as
-// "support_leg" and "turn_demand" say if they do, and self-collision as "self_collision" says.
+// The config's robot ("robot", "profile"), with its support leg, turn demand and braking as
+// "support_leg", "turn_demand" and "braking" say if they do, and self-collision as "self_collision" says.
 Robot load_robot(const RunConfig& c);
 // An "optimizer" object (the schema above) into `c`: optimizer, ga, nlopt, pagmo, polish and
 // polish_evaluations; `where` names the object in messages.
