@@ -147,8 +147,10 @@ void step_interval(const JointModel& joint, double reach, double period, bool pa
 // hand stops (SharedState::stops_at_target), and `skip` where braking is off or a speed law or the
 // clearance objective paces the hand; a joint without an acceleration limit can stop at once.
 // Slowing down stays free, so the cap holds at once.
-double braked(double asked, double target_part, const JointModel& joint, const AgentData& a, int i, double period, bool skip) {
-  if (skip || !a.shared.stops_at_target || asked * target_part <= 0 || !std::isfinite(joint.max_acceleration)) return asked;
+double braked(double asked, double target_part, const JointModel& joint, const AgentData& a, int i, double period,
+              bool skip) {
+  if (skip || !a.shared.stops_at_target || asked * target_part <= 0 || !std::isfinite(joint.max_acceleration))
+    return asked;
   const double lever = a.hand_derivative[i].squaredNorm();
   if (lever <= 0) return asked;
   const double to_closest = std::abs(a.grad_target[i]) * a.shared.target_distance / lever;
