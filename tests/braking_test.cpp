@@ -28,27 +28,27 @@ Hrp2Stance stance_braking(bool brakes) {
   return Hrp2Stance(std::move(robot));
 }
 
+// The hand at q with joint i turned by dq, from the forward kinematics alone.
+Vec3 hand_turned(const Model& model, const BodyPoint& hand, Eigen::VectorXd q, int i, double dq) {
+  Data data = make_data(model);
+  q[i] += dq;
+  set_configuration(model, data, q);
+  forward_kinematics(model, data);
+  return world_point(model, data, hand);
+}
+
 // How far joint i must turn, alone, for the hand to come nearest `target` along the line it moves
 // the hand on at q: the hand's motion per radian from central differences, not the agents' sweep.
 double distance_to_closest_approach(const Model& model, const BodyPoint& hand, const Eigen::VectorXd& q, int i,
                                     const Vec3& target) {
   constexpr double h = 1e-6;
-  Data data = make_data(model);
-  const auto hand_at = [&](double dq) {
-    Eigen::VectorXd moved = q;
-    moved[i] += dq;
-    set_configuration(model, data, moved);
-    forward_kinematics(model, data);
-    return world_point(model, data, hand);
-  };
-  const Vec3 w = (hand_at(h) - hand_at(-h)) / (2 * h);
-  return w.squaredNorm() > 0 ? std::abs((hand_at(0) - target).dot(w)) / w.squaredNorm() : 0.0;
+  const Vec3 w = (hand_turned(model, hand, q, i, h) - hand_turned(model, hand, q, i, -h)) / (2 * h);
+  return w.squaredNorm() > 0 ? std::abs((hand_turned(model, hand, q, i, 0) - target).dot(w)) / w.squaredNorm() : 0.0;
 }
 
 struct BrakingTally {
-  int within = 0;   // steps the target's way within the braking bound
-  int at_cap = 0;   // of those, steps the bound held (within 1 % of it)
-  int beyond = 0;   // steps the target's way beyond it
+  int at_cap = 0;  // steps the target's way that the bound held (within 1 % of it)
+  int beyond = 0;  // steps the target's way beyond it
 };
 
 // Every free arm and chest agent's step the target's way, against the braking bound. The support
@@ -66,24 +66,16 @@ BrakingTally check_braking(const Hrp2Stance& stance, const Vec3& target) {
     for (int i = 0; i < model.size(); ++i) {
       if (c.holds.held[i] || c.holds.carries_hips[i]) continue;
       const double dq = e.trace[k + 1].q[i] - q[i];
-      Data data = make_data(model);
-      set_configuration(model, data, q);
-      forward_kinematics(model, data);
-      const Vec3 away = world_point(model, data, c.hand) - target;
+      if (dq == 0 || to_target < 1e-9) continue;
       // The target's way: the step brings the hand nearer to first order.
-      Eigen::VectorXd moved = q;
-      moved[i] += 1e-7 * (dq > 0 ? 1 : -1);
-      set_configuration(model, data, moved);
-      forward_kinematics(model, data);
-      if (dq == 0 || to_target < 1e-9 || (world_point(model, data, c.hand) - target).norm() >= away.norm()) continue;
+      const double nearer = (hand_turned(model, c.hand, q, i, dq > 0 ? 1e-7 : -1e-7) - target).norm();
+      if (nearer >= (hand_turned(model, c.hand, q, i, 0) - target).norm()) continue;
       const double a = model.joints[i].max_acceleration * c.period * c.period;
       const double bound = std::sqrt(2 * a * distance_to_closest_approach(model, c.hand, q, i, target));
-      if (std::abs(dq) <= bound * (1 + 1e-6) + 1e-12) {
-        ++tally.within;
-        tally.at_cap += std::abs(dq) > 0.99 * bound;
-      } else {
+      if (std::abs(dq) > bound * (1 + 1e-6) + 1e-12)
         ++tally.beyond;
-      }
+      else
+        tally.at_cap += std::abs(dq) > 0.99 * bound;
     }
   }
   return tally;
