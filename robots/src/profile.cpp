@@ -276,11 +276,13 @@ Robot load_robot(const std::string& robot_name, const std::optional<std::string>
   if (p.json.contains("support_leg")) robot.carriers_wait_for_stall = support_leg_waits(p.json["support_leg"], key_path(p.where, "support_leg"));
   if (p.json.contains("turn_demand"))
     robot.turn_demand = number_within(p.json["turn_demand"], key_path(p.where, "turn_demand"), 0, kMaxTurnDemand);
-  if (p.json.contains("braking")) robot.brakes_for_target = either(p.json["braking"], key_path(p.where, "braking"), "on", "off");
+  if (p.json.contains("braking")) robot.brakes_for_target = agents_brake(p.json["braking"], key_path(p.where, "braking"));
   return robot;
 }
 
 bool support_leg_waits(const Json& value, const std::string& where) { return either(value, where, "on-stall", "always"); }
+
+bool agents_brake(const Json& value, const std::string& where) { return either(value, where, "on", "off"); }
 
 const Eigen::VectorXd& posture(const Robot& robot, const std::string& name, const std::string& where) {
   const auto it = robot.postures.find(name);

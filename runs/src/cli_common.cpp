@@ -29,7 +29,7 @@ Robot load_robot(const RobotOptions& options) {
   for (const std::string& warning : robot.warnings) std::cerr << "warning: " << warning << "\n";
   if (!options.support_leg.empty()) robot.carriers_wait_for_stall = support_leg_waits(Json(options.support_leg), "--support-leg");
   if (options.turn_demand) robot.turn_demand = *options.turn_demand;
-  if (!options.braking.empty()) robot.brakes_for_target = either(Json(options.braking), "--braking", "on", "off");
+  if (!options.braking.empty()) robot.brakes_for_target = agents_brake(Json(options.braking), "--braking");
   return robot;
 }
 

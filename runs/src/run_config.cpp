@@ -145,7 +145,7 @@ RunConfig parse_run_config(const Json& json, const std::string& where, const std
   if (json.contains("support_leg")) c.carriers_wait_for_stall = support_leg_waits(json["support_leg"], key_path(where, "support_leg"));
   if (json.contains("turn_demand"))
     c.turn_demand = number_within(json["turn_demand"], key_path(where, "turn_demand"), 0, kMaxTurnDemand);
-  if (json.contains("braking")) c.brakes_for_target = either(json["braking"], key_path(where, "braking"), "on", "off");
+  if (json.contains("braking")) c.brakes_for_target = agents_brake(json["braking"], key_path(where, "braking"));
   if (json.contains("self_collision")) c.self_collision = either(json["self_collision"], key_path(where, "self_collision"), "on", "off");
   if (c.migration.count > c.ga.population)
     throw InputError(key_path(where, "migration.count") + ": " + std::to_string(c.migration.count) +

@@ -98,6 +98,9 @@ Robot load_robot(const std::string& robot, const std::optional<std::string>& pro
 // "always" or "on-stall" (a profile's, a run config's "support_leg"): whether the support leg
 // waits for a stall; anything else is an InputError naming `where`.
 bool support_leg_waits(const Json& value, const std::string& where);
+// "on" or "off" (a profile's, a run config's "braking"): whether the agents brake for the target
+// (Robot::brakes_for_target); anything else is an InputError naming `where`.
+bool agents_brake(const Json& value, const std::string& where);
 
 const Eigen::VectorXd& posture(const Robot& robot, const std::string& name, const std::string& where = "posture");
 
