@@ -4,6 +4,9 @@
 //   BM_AgentCycle/hrp2      control_cycle() on the built-in HRP-2 standing on both feet: sense
 //                           (backward sweep, shared state, every agent's gradients) then step
 //                           (eq. 4, forward sweep, the left leg's closure).
+//   BM_AgentCycle/hrp2_braking
+//                           the same cycle with every agent braking for the target
+//                           (Controller::brakes_for_target).
 //   BM_AgentCycle/hrp2_speed_central, /hrp2_speed_distributed
 //                           the same cycle under hand speed control at 0.1 m/s, as run_episode
 //                           runs it: sense, adapt_speed (eq. 6, or every agent's own law), step
@@ -126,15 +129,20 @@ Controller hrp2_controller(bool self_collision = false) {
   return c;
 }
 
-void BM_AgentCycleHrp2(benchmark::State& state, Vec3 target) {
+// `brakes`: Controller::brakes_for_target.
+void BM_AgentCycleHrp2(benchmark::State& state, Vec3 target, bool brakes) {
   const Robot& robot = hrp2();
   const Eigen::VectorXd& q0 = posture(robot, robot.start_posture);
-  run_cycles(state, robot.model, hrp2_controller(), q0, target);
+  Controller controller = hrp2_controller();
+  controller.brakes_for_target = brakes;
+  run_cycles(state, robot.model, controller, q0, target);
 }
 // The paper's floor target: the legs bend, and the left leg often vetoes part of a step.
-BENCHMARK_CAPTURE(BM_AgentCycleHrp2, floor, kHrp2Target)->Name("BM_AgentCycle/hrp2");
+BENCHMARK_CAPTURE(BM_AgentCycleHrp2, floor, kHrp2Target, false)->Name("BM_AgentCycle/hrp2");
+// The same with every agent braking for the target.
+BENCHMARK_CAPTURE(BM_AgentCycleHrp2, braking, kHrp2Target, true)->Name("BM_AgentCycle/hrp2_braking");
 // A target at chest height: the same agents, the left leg's closure has less to veto.
-BENCHMARK_CAPTURE(BM_AgentCycleHrp2, chest, Vec3(0.3, -0.3, 0.8))->Name("BM_AgentCycle/hrp2_chest_target");
+BENCHMARK_CAPTURE(BM_AgentCycleHrp2, chest, Vec3(0.3, -0.3, 0.8), false)->Name("BM_AgentCycle/hrp2_chest_target");
 
 void BM_AgentCycleHrp2SelfCollision(benchmark::State& state) {
   const Robot& robot = hrp2();
