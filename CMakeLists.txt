@@ -44,6 +44,11 @@ if(JOINTLY_SANITIZE)
   add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
 endif()
 add_compile_options(-Wall -Wextra -Wpedantic)
+# GCC 12 at -O2 and above warns of an overlapping memcpy inside libstdc++'s own std::string code,
+# where none can happen (GCC bug 105329, fixed in 13): noise that would hide a real warning.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  add_compile_options(-Wno-restrict)
+endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(TBB REQUIRED)

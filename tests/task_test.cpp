@@ -125,8 +125,9 @@ Episode reference_point_episode(const Controller& controller, const Vec3& target
   double at_checkpoint = std::numeric_limits<double>::infinity();
   for (e.cycles = 0;; ++e.cycles) {
     sense(model, controller, target, state);
-    e.trace.push_back({state.kinematics.q, shared.hand, shared.com, shared.support.gamma, shared.target_distance,
-                       shared.com_distance, shared.support.edge_distance});
+    e.trace.push_back({.q = state.kinematics.q, .hand = shared.hand, .com = shared.com, .gamma = shared.support.gamma,
+                       .target_distance = shared.target_distance, .com_distance = shared.com_distance,
+                       .support_margin = shared.support.edge_distance});
     e.final_distance = shared.target_distance;
     if (shared.support.edge_distance < 0) return e.outcome = Outcome::fell, e;
     if (shared.target_distance < options.tolerance) return e.outcome = Outcome::reached, e;

@@ -45,7 +45,7 @@ struct CycleRecord {
   // Under speed control: the desired speed for this cycle's step and the coefficients it is
   // taken with (K_s,i; in central mode all equal K_s). Empty without speed control.
   double desired_speed = 0;
-  Eigen::VectorXd speed_gain;
+  Eigen::VectorXd speed_gain{};
   // The smallest clearance (m) to an obstacle and between the robot's own bodies; infinity where
   // there is nothing to measure.
   double clearance_obstacles = 0;

@@ -54,7 +54,7 @@ class IslandNetwork {
  private:
   int rank_ = 0;
   int size_ = 1;
-  bool owns_mpi_ = false;
+  [[maybe_unused]] bool owns_mpi_ = false;  // read only where MPI is compiled in
 };
 
 }  // namespace jointly
