@@ -45,7 +45,7 @@ if(JOINTLY_SANITIZE)
 endif()
 add_compile_options(-Wall -Wextra -Wpedantic)
 # GCC 12 at -O2 and above warns of an overlapping memcpy inside libstdc++'s own std::string code,
-# where none can happen (GCC bug 105329, fixed in 13): noise that would hide a real warning.
+# where none can happen (GCC bugs 105329 and 105651, fixed in 13): noise that would hide a real one.
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
   add_compile_options(-Wno-restrict)
 endif()
