@@ -144,10 +144,11 @@ inline constexpr double kCarrierStallSpeed = 0.02;  // m/s
 // longest_turn_hold at most; not under hand speed control (the speed law paces every step), nor
 // where the target's share is below 0.2 (the balance part must answer at once). An agent's small
 // steps that flip sign at its turning point, or around a balance point of the objectives, never
-// add up (a step asked its own way starts the sum again), while a real turn is asked of it firmly. Then the legs follow
-// (step_holding_feet in hold.hpp: a leg vetoes what it cannot follow). Leaves the frames current,
-// and agents.step as what every joint did; under speed control every agent's contribution
-// dP/dq_i dq_i to the hand's motion and whether a limit clamped its step.
+// add up (a step asked its own way starts the sum again), while a real turn is asked of it
+// firmly. Then the legs follow (step_holding_feet in hold.hpp: a leg vetoes what it cannot
+// follow). Leaves the frames current, and agents.step as what every joint did; under speed
+// control every agent's contribution dP/dq_i dq_i to the hand's motion and whether a limit
+// clamped its step.
 void step(const Model& model, const Controller& controller, CycleState& state);
 
 // sense() then step().

@@ -118,7 +118,8 @@ struct RunConfig {
 
 RunConfig read_run_config(const std::string& path);
 // The config's robot ("robot", "profile"), with its support leg, turn demand and braking as
-// "support_leg", "turn_demand" and "braking" say if they do, and self-collision as "self_collision" says.
+// "support_leg", "turn_demand" and "braking" say if they do, and self-collision as
+// "self_collision" says.
 Robot load_robot(const RunConfig& c);
 // An "optimizer" object (the schema above) into `c`: optimizer, ga, nlopt, pagmo, polish and
 // polish_evaluations; `where` names the object in messages.
