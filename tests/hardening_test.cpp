@@ -140,7 +140,8 @@ TEST_F(Hardening, Class4DeepAndHugeInputsHitALimit) {
   std::string deep = "<robot name='x'>";
   for (int i = 0; i < 200000; ++i) deep += "<a>";
   expect_rejected("robot --robot " + file("deep.urdf", deep), {"deep.urdf", "nested deeper than 100"});
-  expect_rejected("robot --robot /dev/zero", {"/dev/zero", "larger than the limit of 16 MiB"});
+  expect_rejected("robot --robot /dev/zero", {"/dev/zero", "not a regular file (a character device)"});
+  expect_rejected("robot --robot " + file("huge.urdf", std::string((16 << 20) + 1, ' ')), {"huge.urdf", "larger than the limit of 16 MiB"});
   expect_rejected("robot --robot " + file("long.urdf", chain_urdf(10000)), {"long.urdf", "more than 1000 joints"});
   const auto longest = json_of_run("robot --json --robot " + file("ok.urdf", chain_urdf(1000)));
   ASSERT_EQ(longest["joints"].size(), 1000u);

@@ -5,6 +5,7 @@
 #include <jointly/core/error.hpp>
 
 #include <algorithm>
+#include <filesystem>
 #include <optional>
 #include <utility>
 
@@ -30,8 +31,11 @@ Gains with_joint_gains(const Robot& robot, Gains gains, const Json& joints, cons
 namespace {
 
 // "front.json#3": member 3 of a Pareto front's "members"; any other path is a file of its own
-// (a '#' followed by anything but digits is part of a file name).
+// (a '#' followed by anything but digits is part of a file name), and so is a path that names an
+// existing file: "g#1" is the file g#1 where there is one, member 1 of g otherwise.
 std::optional<std::pair<std::string, std::string>> front_member(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::exists(path, ec)) return std::nullopt;
   const auto hash = path.rfind('#');
   if (hash == std::string::npos || hash + 1 == path.size()) return std::nullopt;
   const std::string index = path.substr(hash + 1);

@@ -15,8 +15,44 @@ namespace {
 
 std::string mebibytes(std::size_t bytes) { return std::to_string(bytes >> 20) + " MiB"; }
 
-// Thrown from inside the parser when the text nests too deep; turned into an InputError outside.
+// Thrown from inside the parser when the text nests too deep, or an object repeats a key; turned
+// into an InputError outside.
 struct TooDeep {};
+struct RepeatedKey {
+  std::string path;  // of the repeated key, as key_path() writes it
+};
+
+std::string kind_of(const std::filesystem::file_status& status) {
+  switch (status.type()) {
+    case std::filesystem::file_type::fifo: return "a FIFO";
+    case std::filesystem::file_type::socket: return "a socket";
+    case std::filesystem::file_type::character: return "a character device";
+    case std::filesystem::file_type::block: return "a block device";
+    default: return "not a file";
+  }
+}
+
+// "line L, column C" of the byte `offset` in `text` (both from 1): where the parser stopped.
+std::string position_of(std::string_view text, std::size_t offset) {
+  offset = std::min(offset, text.size());
+  const std::string_view before = text.substr(0, offset);
+  const std::size_t line = static_cast<std::size_t>(std::count(before.begin(), before.end(), '\n')) + 1;
+  const std::size_t line_start = before.rfind('\n') == std::string_view::npos ? 0 : before.rfind('\n') + 1;
+  return "line " + std::to_string(line) + ", column " + std::to_string(offset - line_start);
+}
+
+// nlohmann's parse error in our words: what was found there and what was expected. Its own text
+// reads "[json.exception.parse_error.101] parse error at line 1, column 5: syntax error while
+// parsing value - unexpected end of input; expected '[', '{', or a literal"; the line and column
+// are said apart, from the error's byte.
+std::string parse_problem(const std::string& what) {
+  const std::size_t dash = what.find(" - ");
+  if (dash == std::string::npos) return "not valid JSON";
+  std::string problem = what.substr(dash + 3);
+  const std::string last_read = "; last read: ";
+  if (const std::size_t at = problem.find(last_read); at != std::string::npos) problem.replace(at, last_read.size(), " near ");
+  return problem;
+}
 
 }  // namespace
 
@@ -25,9 +61,11 @@ std::string read_input_file(const std::string& path, std::size_t max_bytes) {
   const auto status = std::filesystem::status(path, ec);  // follows symlinks; a loop is an error
   if (ec) throw InputError(path + ": cannot open the file (" + ec.message() + ")");
   if (std::filesystem::is_directory(status)) throw InputError(path + ": is a directory, not a file");
+  // Opening a FIFO blocks until a writer comes, and a device can be endless: only regular files.
+  if (!std::filesystem::is_regular_file(status)) throw InputError(path + ": is not a regular file (" + kind_of(status) + ")");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path + ": cannot open the file (" + std::strerror(errno) + ")");
-  // Read in blocks up to the limit, so that an endless file (/dev/zero, a pipe) stops there.
+  // Read in blocks up to the limit, so that a file that grows while it is read stops there.
   std::string content;
   char block[1 << 16];
   while (in.read(block, sizeof block) || in.gcount() > 0) {
@@ -39,17 +77,58 @@ std::string read_input_file(const std::string& path, std::size_t max_bytes) {
 }
 
 Json parse_json_text(std::string_view text, const std::string& where) {
-  const Json::parser_callback_t limit_depth = [](int depth, Json::parse_event_t event, Json&) {
-    if ((event == Json::parse_event_t::object_start || event == Json::parse_event_t::array_start) && depth >= kMaxJsonDepth)
-      throw TooDeep{};
+  // Every array and object being read, innermost last: where it sits, and the keys met so far
+  // (an object) or the elements read so far (an array).
+  struct Open {
+    bool is_array = false;
+    std::string path;
+    std::vector<std::string> keys;
+    std::size_t elements = 0;
+  };
+  std::vector<Open> open;
+  std::string last_key;
+  const auto child_path = [&] {
+    if (open.empty()) return std::string();
+    const Open& parent = open.back();
+    if (parent.is_array) return parent.path + "[" + std::to_string(parent.elements) + "]";
+    return parent.path.empty() ? last_key : parent.path + "." + last_key;
+  };
+  const Json::parser_callback_t check = [&](int depth, Json::parse_event_t event, Json& parsed) {
+    using Event = Json::parse_event_t;
+    switch (event) {
+      case Event::object_start:
+      case Event::array_start:
+        if (depth >= kMaxJsonDepth) throw TooDeep{};
+        open.push_back({event == Event::array_start, child_path(), {}, 0});
+        break;
+      case Event::object_end:
+      case Event::array_end:
+        open.pop_back();
+        if (!open.empty() && open.back().is_array) ++open.back().elements;
+        break;
+      case Event::key: {
+        last_key = parsed.get<std::string>();
+        std::vector<std::string>& keys = open.back().keys;
+        if (std::find(keys.begin(), keys.end(), last_key) != keys.end()) throw RepeatedKey{child_path()};
+        keys.push_back(last_key);
+        break;
+      }
+      case Event::value:
+        if (!open.empty() && open.back().is_array) ++open.back().elements;
+        break;
+    }
     return true;
   };
   try {
-    return Json::parse(text.begin(), text.end(), limit_depth);
+    return Json::parse(text.begin(), text.end(), check);
   } catch (const TooDeep&) {
     throw InputError(where + ": nested deeper than " + std::to_string(kMaxJsonDepth) + " arrays and objects");
-  } catch (const Json::exception& e) {  // syntax errors, and numbers beyond double range
-    throw InputError(where + ": not valid JSON (" + e.what() + ")");
+  } catch (const RepeatedKey& r) {
+    throw InputError(key_path(where, r.path) + ": the key appears twice in its object");
+  } catch (const Json::parse_error& e) {
+    throw InputError(where + ": " + position_of(text, e.byte) + ": " + parse_problem(e.what()));
+  } catch (const Json::out_of_range&) {  // a number beyond double range
+    throw InputError(where + ": a number beyond the range of a double");
   }
 }
 

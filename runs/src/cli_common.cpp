@@ -2,6 +2,7 @@
 
 #include <jointly/core/error.hpp>
 
+#include <algorithm>
 #include <cerrno>
 #include <iostream>
 #include <cmath>
@@ -33,6 +34,13 @@ Robot load_robot(const RobotOptions& options) {
   return robot;
 }
 
+std::vector<std::string> input_files(const RobotOptions& options) {
+  std::vector<std::string> files;
+  if (!options.robot.empty() && options.robot != "hrp2") files.push_back(options.robot);
+  if (!options.profile.empty()) files.push_back(options.profile);
+  return files;
+}
+
 namespace {
 
 // The number `text` spells, if it spells one and nothing else.
@@ -49,6 +57,30 @@ double parse_number(const std::string& text, const std::string& where, double lo
   if (!spelled_number(text, v)) throw InputError(where + ": '" + text + "' is not a finite number");
   if (v < low || v > high) throw InputError(where + ": " + text + " is not " + range_words(low, high));
   return v;
+}
+
+long long parse_integer(const std::string& text, const std::string& where, long long low, long long high) {
+  char* end = nullptr;
+  errno = 0;
+  const long long v = std::strtoll(text.c_str(), &end, 10);
+  if (text.empty() || end != text.c_str() + text.size() || errno == ERANGE || v < low || v > high)
+    throw InputError(where + ": '" + text + "' is not an integer from " + std::to_string(low) + " to " + std::to_string(high));
+  return v;
+}
+
+std::vector<std::string> comma_list(const std::string& text, const std::string& where) {
+  std::vector<std::string> items;
+  if (text.empty()) return items;
+  for (std::size_t start = 0;;) {
+    const std::size_t comma = text.find(',', start);
+    const std::string item = text.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+    if (item.empty()) throw InputError(where + ": '" + text + "' has an empty item");
+    if (std::find(items.begin(), items.end(), item) != items.end())
+      throw InputError(where + ": '" + text + "' names " + item + " twice");
+    items.push_back(item);
+    if (comma == std::string::npos) return items;
+    start = comma + 1;
+  }
 }
 
 Vec3 parse_point(const std::vector<std::string>& xyz, const std::string& where) {
@@ -81,5 +113,12 @@ CLI::Validator integer_from(long long low, long long high) {
 }
 
 Json json_of(const Vec3& v) { return Json::array({v.x(), v.y(), v.z()}); }
+
+void refuse_empty_values(CLI::App& app) {
+  const CLI::Validator non_empty([](std::string& text) { return text.empty() ? std::string("must not be empty") : std::string(); }, "");
+  for (CLI::App* command : app.get_subcommands([](CLI::App*) { return true; }))
+    for (CLI::Option* option : command->get_options())
+      if (option->get_type_size() != 0) option->check(non_empty);
+}
 
 }  // namespace jointly

@@ -21,10 +21,17 @@ struct RobotOptions {
 
 void add_robot_options(CLI::App& command, RobotOptions& options);
 Robot load_robot(const RobotOptions& options);
+// The files the robot options name (the URDF, the profile), for check_outputs.
+std::vector<std::string> input_files(const RobotOptions& options);
 
 // A number given on the command line; anything but a finite number within [low, high] is an
 // InputError naming `where` and the range.
 double parse_number(const std::string& text, const std::string& where, double low, double high);
+// An integer given on the command line, within [low, high]; an InputError naming `where` otherwise.
+long long parse_integer(const std::string& text, const std::string& where, long long low, long long high);
+// The items of a comma-separated list ("a,b,c"); none for "". An empty item ("a,,b", "a,", ",")
+// or one given twice is an InputError naming `where` and the list.
+std::vector<std::string> comma_list(const std::string& text, const std::string& where);
 // A point X Y Z, each within +-kMaxLength.
 Vec3 parse_point(const std::vector<std::string>& xyz, const std::string& where);
 
@@ -34,5 +41,9 @@ CLI::Validator number_from(double low, double high);
 CLI::Validator integer_from(long long low, long long high);
 
 Json json_of(const Vec3& v);
+
+// Every option of every command that takes a value refuses an empty one ("--out ''" is a slip,
+// not a request for the default).
+void refuse_empty_values(CLI::App& app);
 
 }  // namespace jointly

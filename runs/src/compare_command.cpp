@@ -166,7 +166,12 @@ Evaluator judge(const Robot& robot, const Scenario& scenario, std::optional<std:
 
 void run(const CompareCommand& c) {
   const fs::path base = output_base(c.out);
-  if (!c.out.empty()) check_writable_file(base.string() + ".json");
+  if (!c.out.empty()) {
+    std::vector<std::string> inputs = input_files(c.robot);
+    inputs.insert(inputs.end(), c.gains_files.begin(), c.gains_files.end());
+    if (!c.scenario_file.empty()) inputs.push_back(c.scenario_file);
+    check_outputs({base.string() + ".json", base.string() + ".csv"}, inputs);
+  }
   Robot robot = load_robot(c.robot);
   robot.self_collision = c.self_collision == "on";
   const Scenario scenario = c.scenario_file.empty()

@@ -208,6 +208,18 @@ Json result_config(const RunConfig& c) {
   return j;
 }
 
+std::vector<std::string> evolution_output_files(const RunConfig& config, const IslandNetwork* network) {
+  const fs::path dir = config.output;
+  const std::string checkpoint = network ? "checkpoint-island-" + std::to_string(network->rank()) + ".json" : "checkpoint.json";
+  std::vector<std::string> files = {(dir / checkpoint).string()};
+  if (network && network->rank() != 0) return files;
+  for (const char* name : {"alpha.json", "history.csv"}) files.push_back((dir / name).string());
+  if (network) files.push_back((dir / "islands.csv").string());
+  if (!config.objectives.empty())
+    for (const char* name : {"front.json", "front.csv"}) files.push_back((dir / name).string());
+  return files;
+}
+
 Evolution::Evolution(const Robot& robot, const RunConfig& config, IslandNetwork* network)
     : robot_(robot), config_(config), network_(network), dir_(config.output) {
   const RunConfig& c = config_;
@@ -222,7 +234,7 @@ Evolution::Evolution(const Robot& robot, const RunConfig& config, IslandNetwork*
   } else {
     optimizer_ = make_optimizer(c, std::move(gain_problem), start);
   }
-  checkpoint_ = dir_ / (network_ ? "checkpoint-island-" + std::to_string(network_->rank()) + ".json" : std::string("checkpoint.json"));
+  checkpoint_ = evolution_output_files(config_, network_).front();
   // One run judges its champion every heldout_every generations (the curve, kept in its
   // checkpoint); islands judge only the final champion of the best island.
   judges_curve_ = judge_ && !network_;
@@ -274,7 +286,7 @@ EvolutionEnd Evolution::run(bool resume, int pause_after, const EvolutionProgres
   std::error_code ec;
   fs::create_directories(dir_, ec);
   if (ec) throw InputError(c.output + ": cannot create the output directory");
-  check_writable_directory(c.output);  // before the first evaluation, not at the first checkpoint
+  check_outputs(evolution_output_files(c, network_), c.inputs);  // before the first evaluation, not at the first checkpoint
 
   const bool leader = !network_ || network_->rank() == 0;
   curve_ = start_or_resume(resume);

@@ -15,6 +15,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace jointly {
 
@@ -35,6 +36,11 @@ struct EvolutionEnd {
   std::optional<std::size_t> island;  // where the champion came from, on islands
 };
 
+// Every file a run of `config` may write into its output directory from this process: the
+// checkpoint (one per island), and the result files where this process writes them (rank 0 of
+// the islands, or the one process of a run).
+std::vector<std::string> evolution_output_files(const RunConfig& config, const IslandNetwork* network = nullptr);
+
 class Evolution {
  public:
   // Builds the problem, its held-out judge and the optimiser; nothing runs yet. The robot (shared
@@ -45,7 +51,8 @@ class Evolution {
   // Whether the output directory holds a checkpoint a run(resume = true) would continue from.
   bool has_checkpoint() const;
 
-  // Creates the output directory, starts afresh or (with `resume`, when the directory holds a
+  // Creates the output directory, checks every output file (check_outputs, against the config's
+  // input files), starts afresh or (with `resume`, when the directory holds a
   // checkpoint) continues from the checkpoint, and steps until the optimiser is finished or
   // `pause_after` steps (> 0) were made; then writes the checkpoint and, when finished, the result.
   EvolutionEnd run(bool resume, int pause_after, const EvolutionProgress& progress);

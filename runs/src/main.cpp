@@ -2,6 +2,8 @@
 #include <jointly/core/error.hpp>
 #include <jointly/runs/commands.hpp>
 
+#include "cli_common.hpp"
+
 #include <iostream>
 
 int main(int argc, char** argv) {
@@ -17,6 +19,7 @@ int main(int argc, char** argv) {
   jointly::add_tolerance_command(app);
   jointly::add_view_command(app);
   jointly::add_sample_targets_command(app);
+  jointly::refuse_empty_values(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::Success& e) {

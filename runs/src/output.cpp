@@ -2,12 +2,14 @@
 
 #include <jointly/core/error.hpp>
 
+#include <atomic>
 #include <cerrno>
 #include <cmath>
 #include <csignal>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <sys/stat.h>
 #include <unistd.h>
 
 namespace jointly {
@@ -16,23 +18,40 @@ namespace {
 namespace fs = std::filesystem;
 
 const std::string kTemporaryMark = ".tmp";
+constexpr std::size_t kMaxNameBytes = 255;  // NAME_MAX on Linux's file systems
+constexpr std::size_t kMaxSuffixBytes = 24;  // ".tmp", the PID, '-' and the file's index
 
-fs::path temporary_for(const fs::path& target) {
-  return target.parent_path() / ("." + target.filename().string() + kTemporaryMark + std::to_string(::getpid()));
+// ".NAME.tmp", NAME cut short so that the prefix, a PID and an index fit in one name.
+std::string temporary_prefix(const fs::path& target) {
+  std::string name = "." + target.filename().string();
+  if (name.size() > kMaxNameBytes - kMaxSuffixBytes) name.resize(kMaxNameBytes - kMaxSuffixBytes);
+  return name + kTemporaryMark;
 }
 
-// The process that wrote .NAME.tmpPID is gone: the temporary is left over.
+// .NAME.tmpPID-K: K counts the temporaries this process made, so that two long names cut to one
+// prefix still have temporaries apart.
+fs::path temporary_for(const fs::path& target) {
+  static std::atomic<unsigned long> made{0};
+  return target.parent_path() / (temporary_prefix(target) + std::to_string(::getpid()) + "-" + std::to_string(made++));
+}
+
+// The process that wrote .NAME.tmpPID-K is gone: the temporary is left over.
 bool left_over(const std::string& entry, const std::string& prefix) {
-  if (entry.compare(0, prefix.size(), prefix) != 0 || entry.size() == prefix.size()) return false;
-  const std::string digits = entry.substr(prefix.size());
-  if (digits.find_first_not_of("0123456789") != std::string::npos || digits.size() > 9) return false;
+  if (entry.compare(0, prefix.size(), prefix) != 0) return false;
+  const std::string rest = entry.substr(prefix.size());
+  const std::size_t dash = rest.find('-');
+  const std::string digits = rest.substr(0, dash);
+  const bool index_ok = dash != std::string::npos && dash + 1 < rest.size() &&
+                        rest.find_first_not_of("0123456789", dash + 1) == std::string::npos;
+  if (!index_ok || digits.empty() || digits.find_first_not_of("0123456789") != std::string::npos || digits.size() > 9)
+    return false;
   const long pid = std::strtol(digits.c_str(), nullptr, 10);
   return pid != ::getpid() && ::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH;
 }
 
 void remove_left_over_temporaries(const fs::path& target) {
   const fs::path dir = target.parent_path().empty() ? fs::path(".") : target.parent_path();
-  const std::string prefix = "." + target.filename().string() + kTemporaryMark;
+  const std::string prefix = temporary_prefix(target);
   std::error_code ec;
   for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec))
     if (left_over(it->path().filename().string(), prefix)) fs::remove(it->path(), ec);
@@ -103,11 +122,66 @@ void check_writable_directory(const std::string& directory) {
   if (!ok) throw InputError(directory + ": cannot write files in this directory");
 }
 
-void check_writable_file(const std::string& path) {
-  const fs::path parent = fs::path(path).parent_path();
+namespace {
+
+// The folder a file `path` goes into, or where that does not exist yet, its nearest ancestor that
+// does (where the folders will be made); an InputError where that is not a folder.
+std::string existing_folder(const std::string& path) {
+  fs::path folder = fs::path(path).parent_path();
   std::error_code ec;
-  if (fs::is_directory(path, ec)) throw InputError(path + ": is a directory, not a file");
-  check_writable_directory(parent.empty() ? "." : parent.string());
+  while (!folder.empty() && !fs::exists(fs::symlink_status(folder, ec))) folder = folder.parent_path();
+  if (folder.empty()) return ".";
+  if (!fs::is_directory(folder, ec)) throw InputError(path + ": " + folder.string() + " is not a directory");
+  return folder.string();
+}
+
+}  // namespace
+
+StreamedFile::StreamedFile(std::string path) : path_(std::move(path)) {
+  remove_left_over_temporaries(path_);
+  temporary_ = temporary_for(path_).string();
+  out_.open(temporary_, std::ios::binary | std::ios::trunc);
+  if (!out_) throw InputError(path_ + ": cannot write the file");
+}
+
+StreamedFile::~StreamedFile() {
+  if (committed_) return;
+  out_.close();
+  std::error_code ignored;
+  fs::remove(temporary_, ignored);
+}
+
+void StreamedFile::append(std::string_view text) {
+  out_.write(text.data(), static_cast<std::streamsize>(text.size()));
+  if (!out_) throw InputError(path_ + ": cannot write the file");
+}
+
+void StreamedFile::commit() {
+  out_.close();
+  if (!out_) throw InputError(path_ + ": cannot write the file");
+  std::error_code ec;
+  fs::rename(temporary_, path_, ec);
+  if (ec) throw InputError(path_ + ": cannot write the file (" + ec.message() + ")");
+  committed_ = true;
+}
+
+bool same_file(const std::string& a, const std::string& b) {
+  struct stat sa {}, sb {};
+  return ::stat(a.c_str(), &sa) == 0 && ::stat(b.c_str(), &sb) == 0 && sa.st_dev == sb.st_dev && sa.st_ino == sb.st_ino;
+}
+
+void check_outputs(const std::vector<std::string>& outputs, const std::vector<std::string>& inputs) {
+  for (const std::string& path : outputs) {
+    if (path.empty()) throw InputError("an output file's name is empty");
+    std::error_code ec;
+    const fs::file_status status = fs::status(path, ec);
+    if (fs::is_directory(status)) throw InputError(path + ": is a directory, not a file");
+    if (fs::exists(status) && !fs::is_regular_file(status)) throw InputError(path + ": exists and is not a regular file");
+    if (fs::path(path).filename().empty()) throw InputError(path + ": names a directory, not a file");
+    for (const std::string& input : inputs)
+      if (same_file(path, input)) throw InputError(path + ": is the input " + input + "; writing it would destroy it");
+    check_writable_directory(existing_folder(path));
+  }
 }
 
 }  // namespace jointly

@@ -34,7 +34,7 @@ struct ReachCommand {
   std::string task_file;
   SpeedOptions speed;
   std::string alpha_file;
-  std::vector<std::string> failed;
+  std::string failed;  // comma separated
   std::string posture;
   EpisodeOptions episode;
   std::string out_file;
@@ -176,11 +176,16 @@ Json closest_approach_json(const Robot& robot, const Episode& e) {
 
 void run(ReachCommand c) {
   const Task task = task_of(c);
-  if (!c.out_file.empty()) check_writable_file(c.out_file);
+  if (!c.out_file.empty()) {
+    std::vector<std::string> inputs = input_files(c.robot);
+    for (const std::string* file : {&c.task_file, &c.alpha_file})
+      if (!file->empty()) inputs.push_back(*file);
+    check_outputs({c.out_file}, inputs);
+  }
   Robot robot = load_robot(c.robot);
   robot.self_collision = c.self_collision == "on";
   const Gains gains = c.alpha_file.empty() ? robot.default_gains : read_gains(robot, c.alpha_file);
-  const std::vector<int> failed = joint_indices(robot, c.failed, "--fail");
+  const std::vector<int> failed = joint_indices(robot, comma_list(c.failed, "--fail"), "--fail");
   const Eigen::VectorXd& q0 = posture(robot, c.posture.empty() ? robot.start_posture : c.posture, "--posture");
   Controller controller = stance_controller(robot, q0, gains, failed);
   controller.clearance.avoid = c.avoidance == "on";
@@ -243,7 +248,7 @@ void add_reach_command(CLI::App& app) {
   CLI::Option* target = cmd->add_option("--target", options->target, "target X Y Z in the world frame (m)")->expected(3);
   cmd->add_option("--task", options->task_file, "task file (JSON: waypoints or a curve, switch_radius, speed, obstacles)")->excludes(target);
   cmd->add_option("--alpha", options->alpha_file, "gains file {\"gains\": {joint: {alpha_target, alpha_com}}}");
-  cmd->add_option("--fail", options->failed, "failed agents (joint names, comma separated)")->delimiter(',');
+  cmd->add_option("--fail", options->failed, "failed agents (joint names, comma separated)");
   cmd->add_option("--posture", options->posture, "start posture (default: the profile's)");
   cmd->add_option("--max-cycles", options->episode.max_cycles, "cycle limit")->capture_default_str()->check(integer_from(1, kMaxCycles));
   cmd->add_option("--tolerance", options->episode.tolerance, "reached below this distance (m)")

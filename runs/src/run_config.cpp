@@ -126,10 +126,13 @@ RunConfig parse_run_config(const Json& json, const std::string& where, const std
     const std::string path = relative_to(dir, scenario.get<std::string>());
     c.scenario = load_scenario(path);
     c.source["scenario"] = read_json_file(path);  // the run's record holds what it ran on
+    c.inputs.push_back(path);
   } else {
     c.scenario = read_scenario(scenario, scenario_where);
     if (!c.scenario.heldout.empty()) c.scenario.heldout = relative_to(dir, c.scenario.heldout);
   }
+  for (const std::string& file : {c.robot == "hrp2" ? std::string() : c.robot, c.profile, c.scenario.heldout})
+    if (!file.empty()) c.inputs.push_back(file);
   const std::string fitness_where = key_path(where, "fitness");
   read_fitness(required(json, "fitness", where), fitness_where, c);
   const bool speed_error = c.fitness == FitnessKind::speed_error ||
@@ -197,7 +200,9 @@ std::unique_ptr<Island> make_island(const RunConfig& c, Problem problem, const G
 }
 
 RunConfig read_run_config(const std::string& path) {
-  return parse_run_config(read_json_file(path), path, std::filesystem::path(path).parent_path().string());
+  RunConfig c = parse_run_config(read_json_file(path), path, std::filesystem::path(path).parent_path().string());
+  c.inputs.push_back(path);
+  return c;
 }
 
 Robot load_robot(const RunConfig& c) {

@@ -4,7 +4,9 @@
 // a polyline through K such points (the points are reachable, the lines between them need not be).
 #include "cli_common.hpp"
 
+#include <jointly/core/error.hpp>
 #include <jointly/fitness/sampler.hpp>
+#include <jointly/fitness/scenario.hpp>
 #include <jointly/runs/commands.hpp>
 #include <jointly/runs/output.hpp>
 #include <jointly/runs/run_config.hpp>
@@ -12,6 +14,7 @@
 #include <algorithm>
 #include <iostream>
 #include <memory>
+#include <optional>
 
 namespace jointly {
 namespace {
@@ -19,20 +22,21 @@ namespace {
 constexpr int kMaxPathPoints = 20;
 // m: the spacing check keeps far inside the task file's own waypoint limit for any path through
 // 20 points of the sampling box
-constexpr double kMinPathSpacing = 0.005, kMaxPathSpacing = 0.5;
+constexpr double kMinPathSpacing = 0.005, kMaxPathSpacing = 0.5, kDefaultPathSpacing = 0.03;
 
 struct SampleTargetsCommand {
   RobotOptions robot;
   int n = 10;
   int path_points = 0;  // 0: plain targets
-  double spacing = 0.03;
+  std::optional<double> spacing;  // with paths; none: kDefaultPathSpacing
   std::uint64_t seed = 1;
   std::string posture;
   std::string out;
 };
 
 void run(const SampleTargetsCommand& c) {
-  if (!c.out.empty()) check_writable_file(c.out);
+  if (c.spacing && c.path_points == 0) throw InputError("--spacing: only with --paths (plain targets have no waypoints)");
+  if (!c.out.empty()) check_outputs({c.out}, input_files(c.robot));
   const Robot robot = load_robot(c.robot);
   const Eigen::VectorXd& q0 = posture(robot, c.posture.empty() ? robot.start_posture : c.posture, "--posture");
   const SampleSpec box;
@@ -45,10 +49,15 @@ void run(const SampleTargetsCommand& c) {
   } else {
     Json tasks = Json::array();
     for (auto first = points.begin(); first != points.end(); first += per_episode)
-      tasks.push_back({{"curve", {{"polyline", points_json({first, first + per_episode})}, {"spacing", c.spacing}}}});
+      tasks.push_back({{"curve", {{"polyline", points_json({first, first + per_episode})}, {"spacing", c.spacing.value_or(kDefaultPathSpacing)}}}});
     scenario["tasks"] = std::move(tasks);
   }
   if (!c.posture.empty()) scenario["start_posture"] = c.posture;
+  try {  // what the readers would refuse is not written: compare and evolve read it back
+    read_scenario(scenario, "the sampled scenario");
+  } catch (const InputError& e) {
+    throw InputError(std::string(e.what()) + "; ask for fewer --n or --paths, or a wider --spacing");
+  }
   const std::string text = json_output_text(scenario, c.out.empty() ? "stdout" : c.out);
   if (c.out.empty())
     std::cout << text;
@@ -69,8 +78,8 @@ void add_sample_targets_command(CLI::App& app) {
   cmd->add_option("--n", options->n, "how many targets")->capture_default_str()->check(integer_from(1, kMaxTargets));
   cmd->add_option("--paths", options->path_points, "write paths instead of targets: polylines through this many sampled points")
       ->check(integer_from(2, kMaxPathPoints));
-  cmd->add_option("--spacing", options->spacing, "with --paths: the waypoints' spacing along each polyline (m)")
-      ->capture_default_str()
+  cmd->add_option("--spacing", options->spacing,
+                  "with --paths: the waypoints' spacing along each polyline (m); default " + number_text(kDefaultPathSpacing))
       ->check(number_from(kMinPathSpacing, kMaxPathSpacing));
   cmd->add_option("--seed", options->seed, "the sampler's seed")->capture_default_str()->check(integer_from(0, kMaxSeed));
   cmd->add_option("--posture", options->posture, "start posture (default: the profile's)");

@@ -2,22 +2,7 @@
 // config, each run as `evolve` makes it in DIR/<group>/seed-<S>/, then summarised over the seeds:
 // DIR/runs.csv, DIR/summary.csv (median and quartiles per group and metric), DIR/mann_whitney.csv
 // (the two-sided U test between every two groups, per metric) and the same as printed tables.
-//
-// Study config (JSON; validated like a run config, an error names the file and key):
-// {
-//   "base": "energy.json" | {run config},   the runs' config (run_config.hpp), relative to this file
-//   "fitness": ["time", "distance", "energy"],           at least one, each once
-//   "optimizers": [{"name": "ga", "label": "ga"}, ...],  optional, default the base's; a run
-//                  config's "optimizer" object, plus a "label" naming its groups (default "ga",
-//                  "nlopt-ALGORITHM" or "pagmo-ALGORITHM", with "-POLISH" when it polishes)
-//   "seeds": [1, 2, 3],                                  at least one, each once
-//   "scenario": "scenarios/hrp2_train.json",             optional: every run's scenario in
-//                                                        place of the base's
-//   "heldout": "scenarios/hrp2_heldout.json",            optional: judges every champion (the
-//                                                        scenario's own "heldout" otherwise)
-//   "output": "out/study", "threads": 2                  optional; --out and --threads override
-// }
-// A group is a fitness kind with an optimiser, named "FITNESS-LABEL".
+// The study config is read by jointly/runs/study_config.hpp.
 #include "cli_common.hpp"
 #include "evolution.hpp"
 #include "progress.hpp"
@@ -26,17 +11,20 @@
 #include <jointly/evolve/statistics.hpp>
 #include <jointly/runs/commands.hpp>
 #include <jointly/runs/output.hpp>
+#include <jointly/runs/study_config.hpp>
 
 #include <algorithm>
 #include <cctype>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <functional>
 #include <iostream>
+#include <map>
 #include <memory>
 #include <optional>
+#include <set>
 #include <sstream>
 
 namespace jointly {
@@ -49,19 +37,6 @@ struct StudyCommand {
   std::optional<int> threads;
   std::string out;
   bool resume = false;
-};
-
-struct StudyRun {
-  std::string group, optimizer;  // optimizer: the label
-  FitnessKind fitness = FitnessKind::energy;
-  RunConfig config;  // its output is DIR/group/seed-S
-};
-
-struct Study {
-  std::vector<std::string> groups;  // in the grid's order: fitness kinds, then optimisers
-  std::vector<StudyRun> runs;       // group by group, seeds in the config's order
-  std::string output = "out/study";
-  std::optional<int> threads;
 };
 
 // A list of at least one element; `at` names it.
@@ -88,12 +63,12 @@ std::vector<FitnessKind> read_fitness_kinds(const Json& json, const std::string&
 std::vector<std::uint64_t> read_seeds(const Json& json, const std::string& where) {
   const std::string at = key_path(where, "seeds");
   std::vector<std::uint64_t> seeds;
+  std::set<std::uint64_t> seen;
   const Json& list = nonempty_list(required(json, "seeds", where), at, "seeds");
   for (std::size_t k = 0; k < list.size(); ++k) {
     const std::string item = at + "[" + std::to_string(k) + "]";
     const auto seed = static_cast<std::uint64_t>(integer_within(list[k], item, 0, kMaxSeed));
-    if (std::find(seeds.begin(), seeds.end(), seed) != seeds.end())
-      throw InputError(item + ": seed " + std::to_string(seed) + " is listed twice");
+    if (!seen.insert(seed).second) throw InputError(item + ": seed " + std::to_string(seed) + " is listed twice");
     seeds.push_back(seed);
   }
   return seeds;
@@ -180,6 +155,8 @@ void judge_on(Base& base, const std::string& heldout, const std::string& dir) {
   scenario["heldout"] = named_from_base(base, heldout, dir);
 }
 
+}  // namespace
+
 Study read_study(const std::string& path) {
   const Json json = read_json_file(path);
   const std::string dir = fs::path(path).parent_path().string();
@@ -195,53 +172,106 @@ Study read_study(const std::string& path) {
   Study study;
   if (json.contains("output")) study.output = text(json["output"], key_path(path, "output"));
   if (json.contains("threads")) study.threads = static_cast<int>(integer_within(json["threads"], key_path(path, "threads"), 1, kMaxThreads));
+  if (kinds.size() * optimizers.size() * seeds.size() > kMaxStudyRuns)
+    throw InputError(path + ": " + std::to_string(kinds.size() * optimizers.size() * seeds.size()) + " runs (fitness kinds x " +
+                     "optimizers x seeds); a study makes at most " + std::to_string(kMaxStudyRuns));
+  study.inputs = {path};
+  if (json["base"].is_string()) study.inputs.push_back(base.where);
   for (FitnessKind kind : kinds)
     for (const OptimizerChoice& o : optimizers) {
       const std::string group = std::string(fitness_name(kind)) + "-" + o.label;
       study.groups.push_back(group);
+      // The group's runs differ only by their seed: the config is read once.
+      Json run = base.json;
+      run["fitness"] = fitness_name(kind);
+      run["optimizer"] = o.optimizer;
+      run["seed"] = seeds.front();
+      const RunConfig config = parse_run_config(run, base.where, base.dir);
+      study.inputs.insert(study.inputs.end(), config.inputs.begin(), config.inputs.end());
       for (std::uint64_t seed : seeds) {
-        Json run = base.json;
-        run["fitness"] = fitness_name(kind);
-        run["optimizer"] = o.optimizer;
-        run["seed"] = seed;
-        study.runs.push_back({group, o.label, kind, parse_run_config(run, base.where, base.dir)});
+        study.runs.push_back({group, o.label, kind, config});
+        study.runs.back().config.seed = seed;
+        study.runs.back().config.source["seed"] = seed;
       }
     }
   return study;
 }
 
+namespace {
+
 fs::path run_dir(const Study& study, const StudyRun& run) {
   return fs::path(study.output) / run.group / ("seed-" + std::to_string(run.config.seed));
 }
 
-// With --resume, a run whose alpha.json is there is finished: written last, it comes with its
-// history.csv. One of another config is refused rather than mixed into the study.
+std::string significant(double v, const char* format = "%.4g") {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, format, v);
+  return buffer;
+}
+
+const fs::path kWallTime = "wall_time_s.txt";  // beside alpha.json: the run's wall time, not part of its result
+
+// The evaluations a run made, from its history.csv: the last row's second column. The file must
+// be whole: its header, then one row per generation from 0, each starting with two integers, the
+// evaluations never decreasing. Anything else is the reason it is not, as a message.
+struct HistoryCount {
+  long evaluations = 0;
+  std::string damage;  // empty: the file is whole
+};
+
+std::optional<long> leading_integer(const std::string& field) {
+  if (field.empty() || field.size() > 18 || field.find_first_not_of("0123456789") != std::string::npos) return std::nullopt;
+  return std::stol(field);
+}
+
+HistoryCount history_count(const fs::path& file) {
+  std::error_code ec;
+  if (!fs::is_regular_file(file, ec)) return {0, "missing"};
+  std::istringstream history(read_input_file(file.string(), kMaxJsonBytes));
+  std::string line;
+  if (!std::getline(history, line) || line.rfind("generation,evaluations,", 0) != 0) return {0, "no header"};
+  HistoryCount count;
+  long rows = 0;
+  for (; std::getline(history, line); ++rows) {
+    std::istringstream fields(line);
+    std::string generation, evaluations;
+    std::getline(fields, generation, ',');
+    std::getline(fields, evaluations, ',');  // stays empty where the row has one field
+    const std::optional<long> g = leading_integer(generation), e = leading_integer(evaluations);
+    const std::string row = "row " + std::to_string(rows + 2);
+    if (!g || !e) return {0, row + " is not a history row: '" + line.substr(0, 40) + "'"};
+    if (*g != rows) return {0, row + " is generation " + generation + ", expected " + std::to_string(rows)};
+    if (*e < count.evaluations) return {0, row + ": the evaluations decrease"};
+    count.evaluations = *e;
+  }
+  if (rows == 0) return {0, "no generation row"};
+  return count;
+}
+
+// With --resume, a run whose alpha.json and whole history.csv are there is finished (alpha.json
+// is written last, with its history). One of another config is refused rather than mixed into
+// the study; one whose history is damaged is made again, and says so.
 bool finished(const StudyRun& run) {
-  const fs::path alpha = fs::path(run.config.output) / "alpha.json";
+  const fs::path dir = run.config.output, alpha = dir / "alpha.json";
   std::error_code ec;
   if (!fs::exists(fs::symlink_status(alpha, ec))) return false;
   const Json recorded = read_json_file(alpha.string());
   if (!recorded.is_object() || recorded.value("config", Json()) != result_config(run.config))
     throw InputError(alpha.string() + ": a run of another config (remove it, or study into another --out)");
+  if (const HistoryCount h = history_count(dir / "history.csv"); !h.damage.empty()) {
+    std::cerr << "study: " << (dir / "history.csv").string() << ": " << h.damage << "; making the run again\n";
+    return false;
+  }
   return true;
 }
-
-const fs::path kWallTime = "wall_time_s.txt";  // beside alpha.json: the run's wall time, not part of its result
 
 // What runs.csv says of one run, read back from its files whether it ran now or before.
 struct RunRecord {
   long evaluations = 0;
   Evaluation train;
   std::optional<Evaluation> heldout;
-  std::string wall_time;  // seconds; empty if unknown
+  std::optional<double> wall_time;  // seconds; none if unknown
 };
-
-std::string slurp(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 // alpha.json's fitness value and counts (`counts`, the value under `value_key`) and its metrics.
 Evaluation evaluation_of(const Json& counts, const char* value_key, const Json& metrics, const std::string& where,
@@ -258,6 +288,19 @@ Evaluation evaluation_of(const Json& counts, const char* value_key, const Json& 
   return e;
 }
 
+// The seconds in wall_time_s.txt; none, with a warning, where the file is not one number.
+std::optional<double> wall_time_of(const fs::path& file) {
+  std::error_code ec;
+  if (!fs::is_regular_file(file, ec)) return std::nullopt;
+  std::string text = read_input_file(file.string(), 64);
+  while (!text.empty() && std::isspace(static_cast<unsigned char>(text.back()))) text.pop_back();
+  char* end = nullptr;
+  const double seconds = std::strtod(text.c_str(), &end);
+  if (!text.empty() && end == text.c_str() + text.size() && std::isfinite(seconds) && seconds >= 0) return seconds;
+  std::cerr << "study: " << file.string() << ": '" << text.substr(0, 40) << "' is not a number of seconds; its wall time is left empty\n";
+  return std::nullopt;
+}
+
 RunRecord read_record(const StudyRun& run) {
   const fs::path dir = run.config.output;
   const std::string alpha_path = (dir / "alpha.json").string();
@@ -270,13 +313,10 @@ RunRecord read_record(const StudyRun& run) {
     const Json& h = alpha["heldout"];
     r.heldout = evaluation_of(h, "fitness", required(h, "metrics", where), where, key_path(where, "metrics"));
   }
-  // The evaluations made: history.csv's last row, second column.
-  std::istringstream history(slurp(dir / "history.csv"));
-  for (std::string line; std::getline(history, line);)
-    if (!line.empty() && std::isdigit(static_cast<unsigned char>(line.front())))
-      r.evaluations = std::stol(line.substr(line.find(',') + 1));
-  std::istringstream wall(slurp(dir / kWallTime));
-  std::getline(wall, r.wall_time);
+  const HistoryCount history = history_count(dir / "history.csv");
+  if (!history.damage.empty()) throw InputError((dir / "history.csv").string() + ": " + history.damage);
+  r.evaluations = history.evaluations;
+  r.wall_time = wall_time_of(dir / kWallTime);
   return r;
 }
 
@@ -328,7 +368,9 @@ std::string runs_csv(const Study& study, const std::vector<RunRecord>& records, 
       << r.evaluations << ',' << r.train.episodes;
     if (r.heldout) s << ',' << r.heldout->episodes;
     for (const Metric& m : metrics) s << ',' << m.value(r);
-    s << ',' << r.wall_time << '\n';
+    s << ',';
+    if (r.wall_time) s << significant(*r.wall_time, "%.3f");
+    s << '\n';
   }
   return s.str();
 }
@@ -384,12 +426,6 @@ std::string mann_whitney_csv(const Study& study, const Samples& samples, const s
   return s.str();
 }
 
-std::string significant(double v, const char* format = "%.4g") {
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, format, v);
-  return buffer;
-}
-
 // A markdown table's header: `first`, then a column per entry of `columns`.
 void print_header(const std::string& first, const std::vector<std::string>& columns) {
   std::cout << "| " << first << " |";
@@ -441,6 +477,32 @@ std::string run_detail(const StudyRun& run, std::size_t done, std::size_t total,
   return s.str();
 }
 
+// Every file the study writes: its tables, and each run to make's files and wall time.
+std::vector<std::string> output_files(const Study& study, const std::vector<const StudyRun*>& pending) {
+  std::vector<std::string> files;
+  for (const char* name : {"runs.csv", "summary.csv", "mann_whitney.csv"}) files.push_back((fs::path(study.output) / name).string());
+  for (const StudyRun* run : pending) {
+    const std::vector<std::string> own = evolution_output_files(run->config);
+    files.insert(files.end(), own.begin(), own.end());
+    files.push_back((fs::path(run->config.output) / kWallTime).string());
+  }
+  return files;
+}
+
+// The evaluations the runs to make will cost. One run of each group is built here (its episodes,
+// its judge) before anything is written, so that a config its robot cannot run is refused before
+// the first run; the others differ from it only by their seed, and are built one at a time.
+long planned_evaluations(const Robot& robot, const std::vector<const StudyRun*>& pending) {
+  std::map<std::string, long> per_run;  // by group
+  long total = 0;
+  for (const StudyRun* run : pending) {
+    auto it = per_run.find(run->group);
+    if (it == per_run.end()) it = per_run.emplace(run->group, Evolution(robot, run->config).budget()).first;
+    total += it->second;
+  }
+  return total;
+}
+
 void run(StudyCommand cmd) {
   Study study = read_study(cmd.config_file);
   if (!cmd.out.empty()) study.output = cmd.out;
@@ -451,24 +513,23 @@ void run(StudyCommand cmd) {
   }
   const RunConfig& first = study.runs.front().config;
   const Robot robot = load_robot(first);
-  // Every run to make is built (its episodes, its judge) before anything is written.
-  std::vector<std::pair<const StudyRun*, std::unique_ptr<Evolution>>> pending;
+  std::vector<const StudyRun*> pending;
   for (const StudyRun& r : study.runs)
-    if (!(cmd.resume && finished(r))) pending.emplace_back(&r, std::make_unique<Evolution>(robot, r.config));
+    if (!(cmd.resume && finished(r))) pending.push_back(&r);
+  const long budget = planned_evaluations(robot, pending);
+  check_outputs(output_files(study, pending), study.inputs);
   std::error_code ec;
   fs::create_directories(study.output, ec);
   if (ec) throw InputError(study.output + ": cannot create the output directory");
-  check_writable_directory(study.output);
 
   const std::size_t skipped = study.runs.size() - pending.size();
   if (skipped > 0) std::cerr << "study: " << skipped << " of " << study.runs.size() << " runs finished before, skipped\n";
-  long budget = 0;
-  for (const auto& p : pending) budget += p.second->budget();
+  std::cerr << "study: " << pending.size() << " runs to make, " << budget << " evaluations\n";
   ProgressBar bar(budget);
   long evaluations_before = 0;  // made in this invocation by the runs before the current one
   for (std::size_t k = 0; k < pending.size(); ++k) {
-    const StudyRun& r = *pending[k].first;
-    Evolution& evolution = *pending[k].second;
+    const StudyRun& r = *pending[k];
+    Evolution evolution(robot, r.config);
     const auto start = std::chrono::steady_clock::now();
     long made = 0;
     evolution.run(evolution.has_checkpoint(), 0, [&](const GenerationRecord& g, long at_start) {

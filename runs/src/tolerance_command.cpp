@@ -9,8 +9,9 @@
 // A trial whose target the oracle cannot certify with its failures counts among the trials but
 // not among the oracle-reachable ones. The oracle is the stricter judge of balance: it wants the
 // COM projection 1 cm inside the polygon, where the controller only falls outside it.
-// Every random draw (targets, failure sets, the oracle's seeds) is made up front from --seed in
-// trial order: the output does not depend on the threads.
+// Every random draw (targets, failure sets, the oracle's seeds) is made from --seed in trial
+// order, a block of trials at a time, and trials.csv is written as each block finishes: the
+// output depends neither on the threads nor on the block, and the memory is one block's.
 //
 // trials.csv also says, per trial, how far a locked joint moved (it should not) and which free
 // joints (held legs included) ended on a limit: what a study of the misses needs.
@@ -37,6 +38,7 @@
 #include <iostream>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <mutex>
 #include <random>
 #include <sstream>
@@ -49,11 +51,11 @@ constexpr long long kMaxTrials = 1000000;  // per k
 struct ToleranceCommand {
   RobotOptions robot;
   int targets = 50;
-  std::vector<int> ks = {0, 1, 2, 3, 5, 8, 12};
+  std::string ks = "0,1,2,3,5,8,12";  // comma separated
   int trials = 100;
   std::uint64_t seed = 1;
   std::string alpha_file;
-  std::vector<std::string> pool;
+  std::string pool;  // comma separated
   std::string posture;
   std::string out;
   int threads = 2;
@@ -64,6 +66,7 @@ struct Setup {
   Eigen::VectorXd q0;
   Gains gains;
   std::vector<int> pool;
+  std::vector<int> ks;  // numbers of failures, as --k lists them
 };
 
 struct Trial {
@@ -93,25 +96,30 @@ std::vector<int> default_pool(const Setup& s) {
   return pool;
 }
 
-// Runs work(i) for i in [0, count) on `threads` threads, with a progress bar on stderr.
+// A progress bar on stderr over `total` units of work that may come in several blocks.
+struct Progress {
+  Progress(long total, std::string what) : bar(total), total(total), what(std::move(what)) {}
+  ProgressBar bar;
+  long done = 0, total;
+  std::string what;
+};
+
+// Runs work(i) for i in [0, count) on `threads` threads, counting each on `progress`.
 template <class Work>
-void run_parallel(std::size_t count, int threads, const std::string& what, const Work& work) {
-  ProgressBar bar(static_cast<long>(count));
+void run_parallel(std::size_t count, int threads, Progress& progress, const Work& work) {
   std::mutex mutex;
-  long done = 0;
-  const long every = std::max<long>(1, static_cast<long>(count) / 100);
+  const long every = std::max<long>(1, progress.total / 100);
   tbb::task_arena arena(threads);
   arena.execute([&] {
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, count, 1), [&](const tbb::blocked_range<std::size_t>& range) {
       for (std::size_t i = range.begin(); i != range.end(); ++i) {
         work(i);
         const std::lock_guard<std::mutex> lock(mutex);
-        if (++done % every == 0 || done == static_cast<long>(count))
-          bar.update(done, what + " " + std::to_string(done) + "/" + std::to_string(count));
+        if (++progress.done % every == 0 || progress.done == progress.total)
+          progress.bar.update(progress.done, progress.what + " " + std::to_string(progress.done) + "/" + std::to_string(progress.total));
       }
     });
   });
-  bar.finish();
 }
 
 // The target bank: box samples the oracle certifies with no failure, in the order drawn.
@@ -129,9 +137,11 @@ std::vector<Vec3> certified_targets(const Setup& s, int count, int threads, std:
       seeds[c] = rng();
     }
     std::vector<char> reachable(batch, 0);
-    run_parallel(batch, threads, "certifying targets", [&](std::size_t c) {
+    Progress progress(batch, "certifying targets");
+    run_parallel(batch, threads, progress, [&](std::size_t c) {
       reachable[c] = certify_reachable(s.robot, s.q0, {}, candidates[c], oracle_options(seeds[c])).reachable;
     });
+    progress.bar.finish();
     for (int c = 0; c < batch && static_cast<int>(bank.size()) < count; ++c)
       if (reachable[c]) bank.push_back(candidates[c]);
     drawn += batch;
@@ -139,25 +149,43 @@ std::vector<Vec3> certified_targets(const Setup& s, int count, int threads, std:
   return bank;
 }
 
-std::vector<Trial> plan_trials(const Setup& s, const ToleranceCommand& c, const std::vector<Vec3>& bank,
-                               std::mt19937_64& rng) {
-  std::vector<Trial> trials;
-  for (int k : c.ks)
-    for (int t = 0; t < c.trials; ++t) {
-      Trial trial;
-      trial.k = k;
-      trial.index = t;
-      std::vector<int> pool = s.pool;  // the first k of a partial Fisher-Yates shuffle
-      for (int i = 0; i < k; ++i)
+// The trials in order, every k's --trials, drawn from `rng` a block at a time: the draws are the
+// same whatever the block size.
+class TrialPlan {
+ public:
+  TrialPlan(const Setup& s, int trials_per_k, const std::vector<Vec3>& bank) : s_(s), trials_per_k_(trials_per_k), bank_(bank) {}
+
+  // The next trials, at most `count`; none when every trial was drawn.
+  std::vector<Trial> next(std::size_t count, std::mt19937_64& rng) {
+    std::vector<Trial> trials;
+    for (; trials.size() < count && k_index_ < s_.ks.size(); advance()) {
+      Trial& trial = trials.emplace_back();
+      trial.k = s_.ks[k_index_];
+      trial.index = t_;
+      std::vector<int> pool = s_.pool;  // the first k of a partial Fisher-Yates shuffle
+      for (int i = 0; i < trial.k; ++i)
         std::swap(pool[i], pool[std::uniform_int_distribution<std::size_t>(i, pool.size() - 1)(rng)]);
-      trial.failed.assign(pool.begin(), pool.begin() + k);
+      trial.failed.assign(pool.begin(), pool.begin() + trial.k);
       std::sort(trial.failed.begin(), trial.failed.end());
-      trial.target = bank[t % bank.size()];
+      trial.target = bank_[static_cast<std::size_t>(t_) % bank_.size()];
       trial.oracle_seed = rng();
-      trials.push_back(std::move(trial));
     }
-  return trials;
-}
+    return trials;
+  }
+
+ private:
+  void advance() {
+    if (++t_ < trials_per_k_) return;
+    t_ = 0;
+    ++k_index_;
+  }
+
+  const Setup& s_;
+  int trials_per_k_;
+  const std::vector<Vec3>& bank_;
+  std::size_t k_index_ = 0;
+  int t_ = 0;
+};
 
 void run_trial(const Setup& s, Trial& t) {
   const Model& model = s.robot.model;
@@ -182,11 +210,14 @@ std::string names(const Model& model, const std::vector<int>& joints) {
   return s;
 }
 
-std::string trials_csv(const Model& model, const std::vector<Trial>& trials) {
+constexpr const char* kTrialsHeader =
+    "k,trial,failed,target_x,target_y,target_z,oracle,oracle_distance,oracle_start,outcome,cycles,final_distance,"
+    "vetoed_cycles,detours,locked_motion,free_at_limit\n";
+
+// trials.csv's rows of `trials`.
+std::string trial_rows(const Model& model, const std::vector<Trial>& trials) {
   std::ostringstream s;
   s.precision(10);
-  s << "k,trial,failed,target_x,target_y,target_z,oracle,oracle_distance,oracle_start,outcome,cycles,final_distance,"
-       "vetoed_cycles,detours,locked_motion,free_at_limit\n";
   // The targets to the last bit, so that `reach --target X Y Z --fail ...` replays a trial exactly
   // (neighbouring targets can end a centimetre apart).
   constexpr int kExact = std::numeric_limits<double>::max_digits10;
@@ -220,24 +251,18 @@ struct CurvePoint {
   double share() const { return oracle_reachable ? static_cast<double>(reached_among_reachable) / oracle_reachable : NAN; }
 };
 
-std::vector<CurvePoint> curve_of(const std::vector<int>& ks, const std::vector<Trial>& trials) {
-  std::vector<CurvePoint> curve;
-  for (int k : ks) {
-    CurvePoint p;
-    p.k = k;
-    for (const Trial& t : trials) {
-      if (t.k != k) continue;
-      const bool reached = t.episode.outcome == Outcome::reached;
-      ++p.trials;
-      p.reached += reached;
-      p.oracle_reachable += t.oracle.reachable;
-      p.reached_among_reachable += reached && t.oracle.reachable;
-      p.reached_unknown += reached && !t.oracle.reachable;
-      p.falls += t.episode.outcome == Outcome::fell;
-    }
-    curve.push_back(p);
+// Adds the trials to the curve's points (one per k, in --k's order).
+void add_to_curve(std::vector<CurvePoint>& curve, const std::vector<Trial>& trials) {
+  for (const Trial& t : trials) {
+    CurvePoint& p = *std::find_if(curve.begin(), curve.end(), [&](const CurvePoint& point) { return point.k == t.k; });
+    const bool reached = t.episode.outcome == Outcome::reached;
+    ++p.trials;
+    p.reached += reached;
+    p.oracle_reachable += t.oracle.reachable;
+    p.reached_among_reachable += reached && t.oracle.reachable;
+    p.reached_unknown += reached && !t.oracle.reachable;
+    p.falls += t.episode.outcome == Outcome::fell;
   }
-  return curve;
 }
 
 std::string curve_csv(const std::vector<CurvePoint>& curve) {
@@ -246,8 +271,9 @@ std::string curve_csv(const std::vector<CurvePoint>& curve) {
   s << "k,trials,reached,oracle_reachable,reached_among_reachable,share,wilson_low,wilson_high,reached_unknown,falls\n";
   for (const CurvePoint& p : curve) {
     const Interval w = wilson_interval(p.reached_among_reachable, p.oracle_reachable);
-    s << p.k << ',' << p.trials << ',' << p.reached << ',' << p.oracle_reachable << ',' << p.reached_among_reachable << ','
-      << p.share() << ',' << w.low << ',' << w.high << ',' << p.reached_unknown << ',' << p.falls << '\n';
+    s << p.k << ',' << p.trials << ',' << p.reached << ',' << p.oracle_reachable << ',' << p.reached_among_reachable << ',';
+    if (p.oracle_reachable > 0) s << p.share();  // empty where no trial was certified: no share to give
+    s << ',' << w.low << ',' << w.high << ',' << p.reached_unknown << ',' << p.falls << '\n';
   }
   return s.str();
 }
@@ -259,8 +285,8 @@ void print_curve(const std::vector<CurvePoint>& curve) {
   for (const CurvePoint& p : curve) {
     const Interval w = wilson_interval(p.reached_among_reachable, p.oracle_reachable);
     std::ostringstream share, interval;
-    share << p.reached_among_reachable << "/" << p.oracle_reachable << " (" << std::fixed << std::setprecision(1)
-          << 100 * p.share() << " %)";
+    share << p.reached_among_reachable << "/" << p.oracle_reachable;
+    if (p.oracle_reachable > 0) share << " (" << std::fixed << std::setprecision(1) << 100 * p.share() << " %)";
     interval << std::fixed << std::setprecision(1) << 100 * w.low << "-" << 100 * w.high << " %";
     std::cout << std::setw(4) << p.k << std::setw(8) << p.trials << std::setw(9) << p.reached << std::setw(11)
               << p.oracle_reachable << std::setw(22) << share.str() << std::setw(18) << interval.str() << std::setw(7)
@@ -269,32 +295,53 @@ void print_curve(const std::vector<CurvePoint>& curve) {
 }
 
 void run(const ToleranceCommand& c) {
-  Setup s{load_robot(c.robot), {}, {}, {}};
+  Setup s{load_robot(c.robot), {}, {}, {}, {}};
   s.q0 = posture(s.robot, c.posture.empty() ? s.robot.start_posture : c.posture, "--posture");
   s.gains = c.alpha_file.empty() ? s.robot.default_gains : read_gains(s.robot, c.alpha_file);
-  s.pool = c.pool.empty() ? default_pool(s) : joint_indices(s.robot, c.pool, "--pool");
+  s.pool = c.pool.empty() ? default_pool(s) : joint_indices(s.robot, comma_list(c.pool, "--pool"), "--pool");
   std::sort(s.pool.begin(), s.pool.end());
-  s.pool.erase(std::unique(s.pool.begin(), s.pool.end()), s.pool.end());
-  for (int k : c.ks)
-    if (k > static_cast<int>(s.pool.size()))
-      throw InputError("--k: " + std::to_string(k) + " failures asked, the pool has " + std::to_string(s.pool.size()) +
-                       " joints");
+  s.pool.erase(std::unique(s.pool.begin(), s.pool.end()), s.pool.end());  // two names of one joint
+  for (const std::string& item : comma_list(c.ks, "--k"))
+    s.ks.push_back(static_cast<int>(parse_integer(item, "--k", 0, static_cast<long long>(s.pool.size()))));
+  std::vector<int> sorted = s.ks;
+  std::sort(sorted.begin(), sorted.end());
+  if (std::adjacent_find(sorted.begin(), sorted.end()) != sorted.end()) throw InputError("--k: '" + c.ks + "' names one k twice");
+  const std::filesystem::path dir(c.out);
   if (!c.out.empty()) {  // before the work, not after it
+    std::vector<std::string> inputs = input_files(c.robot);
+    if (!c.alpha_file.empty()) inputs.push_back(c.alpha_file);
+    check_outputs({(dir / "trials.csv").string(), (dir / "curve.csv").string()}, inputs);
     std::error_code ec;
     std::filesystem::create_directories(c.out, ec);
     if (ec) throw InputError("--out: " + c.out + ": cannot create the directory (" + ec.message() + ")");
-    check_writable_directory(c.out);
   }
 
+  const long total = static_cast<long>(s.ks.size()) * c.trials;
+  std::cerr << "tolerance: " << s.ks.size() << " k x " << c.trials << " trials = " << total
+            << " episodes, each judged by an oracle run, on " << c.threads << " threads"
+            << (c.out.empty() ? "" : "; trials.csv is written as they finish") << "\n";
   std::mt19937_64 rng(c.seed);
   const std::vector<Vec3> bank = certified_targets(s, c.targets, c.threads, rng);
-  std::vector<Trial> trials = plan_trials(s, c, bank, rng);
-  run_parallel(trials.size(), c.threads, "trials", [&](std::size_t i) { run_trial(s, trials[i]); });
-  const std::vector<CurvePoint> curve = curve_of(c.ks, trials);
+  std::optional<StreamedFile> trials_file;
   if (!c.out.empty()) {
-    const std::filesystem::path dir(c.out);
-    write_files_atomically({{(dir / "trials.csv").string(), trials_csv(s.robot.model, trials)},
-                            {(dir / "curve.csv").string(), curve_csv(curve)}});
+    trials_file.emplace((dir / "trials.csv").string());
+    trials_file->append(kTrialsHeader);
+  }
+  std::vector<CurvePoint> curve;
+  for (int k : s.ks) curve.push_back({.k = k});
+  // A block of trials at a time: the memory is one block's, whatever --trials asks.
+  constexpr std::size_t kTrialsPerBlock = 4096;
+  TrialPlan plan(s, c.trials, bank);
+  Progress progress(total, "trials");
+  for (std::vector<Trial> block = plan.next(kTrialsPerBlock, rng); !block.empty(); block = plan.next(kTrialsPerBlock, rng)) {
+    run_parallel(block.size(), c.threads, progress, [&](std::size_t i) { run_trial(s, block[i]); });
+    if (trials_file) trials_file->append(trial_rows(s.robot.model, block));
+    add_to_curve(curve, block);
+  }
+  progress.bar.finish();
+  if (trials_file) {
+    trials_file->commit();
+    write_file_atomically((dir / "curve.csv").string(), curve_csv(curve));
   }
   print_curve(curve);
 }
@@ -310,13 +357,12 @@ void add_tolerance_command(CLI::App& app) {
   add_robot_options(*cmd, options->robot);
   cmd->add_option("--targets", options->targets, "certified targets (trial t aims at target t mod N)")
       ->capture_default_str()->check(integer_from(1, kMaxTargets));
-  cmd->add_option("--k", options->ks, "numbers of failed agents (comma separated)")
-      ->delimiter(',')->capture_default_str()->check(integer_from(0, kMaxJoints));
+  cmd->add_option("--k", options->ks, "numbers of failed agents (comma separated, each at most the pool's size)")
+      ->capture_default_str();
   cmd->add_option("--trials", options->trials, "trials per k")->capture_default_str()->check(integer_from(1, kMaxTrials));
   cmd->add_option("--seed", options->seed, "seed of every random draw")->capture_default_str()->check(integer_from(0, kMaxSeed));
   cmd->add_option("--alpha", options->alpha_file, "gains file (default: the profile's gains)");
-  cmd->add_option("--pool", options->pool, "joints that may fail (default: every joint outside the held legs)")
-      ->delimiter(',');
+  cmd->add_option("--pool", options->pool, "joints that may fail (comma separated; default: every joint outside the held legs)");
   cmd->add_option("--posture", options->posture, "start posture (default: the profile's)");
   cmd->add_option("--out", options->out, "write DIR/trials.csv and DIR/curve.csv");
   cmd->add_option("--threads", options->threads, "threads")->capture_default_str()->check(integer_from(1, kMaxThreads));

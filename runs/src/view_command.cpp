@@ -257,9 +257,7 @@ std::string out_file_of(const ViewCommand& c) {
 
 void run(const ViewCommand& c) {
   const std::string out_file = out_file_of(c);
-  for (const std::string& episode_file : c.episode_files)
-    if (fs::path(out_file) == fs::path(episode_file)) throw InputError(out_file + ": --out would overwrite the episode");
-  check_writable_file(out_file);
+  check_outputs({out_file}, c.episode_files);
   Json episodes = Json::array();
   for (const std::string& episode_file : c.episode_files) episodes.push_back(view_data(read_json_file(episode_file), episode_file));
   const ThreeModules three = read_three();

@@ -14,7 +14,8 @@
 // kMaxTaskWaypoints waypoints or polyline points, and as many samples at most; coordinates within
 // +-1000 m (kMaxLength); switch_radius, spacing and radius 1e-9 to 1000 m; lead 0 to 0.99 (below
 // one radius, so that a hand closing on the attractor passes the waypoint); a normal at least
-// 1e-9 long; speed 1e-9 to 1000 m/s; duration 1e-9 to 1e6 s; mode default central.
+// 1e-9 long; speed kMinSpeed to kMaxSpeed (1e-6 to 100 m/s); duration kMinDuration to kMaxDuration
+// (1e-3 to 1e4 s); mode default central.
 #pragma once
 
 #include <jointly/core/task.hpp>

@@ -114,7 +114,8 @@ double gain(const Json& value, const std::string& where);
 Gains with_joint_gains(const Robot& robot, Gains gains, const Json& joints, const std::string& where);
 // Gains from {"gains": {"joint": {"alpha_target": a, "alpha_com": b}}}, over the robot's defaults;
 // "FILE#K" reads member K of a Pareto front (FILE's "members" list, front.json of a run with
-// several objectives), a K beyond it is an InputError.
+// several objectives), a K beyond it is an InputError. A file that exists wins: where "g#1" is a
+// file, it is read as a gains file of its own.
 Gains read_gains(const Robot& robot, const std::string& path);
 Json gains_json(const Robot& robot, const Gains& gains);
 

@@ -114,6 +114,7 @@ struct RunConfig {
   std::optional<bool> brakes_for_target;        // "braking"; none: the robot profile's
   bool self_collision = false;                  // Robot::self_collision of every episode
   Json source;  // the config as read (scenario inlined), kept in alpha.json
+  std::vector<std::string> inputs;  // the files it was read from: no output of its run may be one
 };
 
 RunConfig read_run_config(const std::string& path);
