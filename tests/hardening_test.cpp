@@ -260,12 +260,15 @@ TEST_F(Hardening, Class10CompareWritesBothOutputsOrNeither) {
 // Class 11: temporaries of a killed run are cleaned up by a later one; a live one's are kept.
 TEST_F(Hardening, Class11LeftOverTemporariesAreRemoved) {
   // 999999999 is above any Linux pid_max: no such process can be alive.
-  const fs::path stale = dir / ".cmp.json.tmp999999999", live = dir / (".cmp.json.tmp" + std::to_string(::getpid()));
+  const fs::path stale = dir / ".cmp.json.tmp999999999-0", live = dir / (".cmp.json.tmp" + std::to_string(::getpid()) + "-7");
+  const fs::path older = dir / ".cmp.json.tmp999999998";  // as versions before the index named them
   std::ofstream(stale) << "half";
+  std::ofstream(older) << "half";
   std::ofstream(live) << "busy";
   const std::string scenario = file("s.json", R"({"targets": [[0.3, -0.3, 0.8]], "max_cycles": 100})");
   ASSERT_EQ(run("compare default --scenario " + scenario + " --out " + (dir / "cmp.json").string()).status, 0);
   EXPECT_FALSE(fs::exists(stale));
+  EXPECT_FALSE(fs::exists(older));
   EXPECT_TRUE(fs::exists(live));
 }
 

@@ -173,7 +173,7 @@ TEST_F(SurfacesHardening, JsonSlipsAreSaidInOurWords) {
   const std::string broken = file("broken.json", "{\"waypoints\": [[0.3, -0.2, 0.7]],\n  \"switch_radius\": }");
   const CliResult r = run("reach --task " + broken);
   EXPECT_EQ(r.status, 2);
-  EXPECT_NE(r.err.find("broken.json: line 2, column 20: unexpected '}'"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("broken.json: line 2, column 20: not valid JSON: unexpected '}'"), std::string::npos) << r.err;
   EXPECT_EQ(r.err.find("json.exception"), std::string::npos) << r.err;
 }
 

@@ -54,7 +54,7 @@ TEST_F(TaskCli, APointTargetIsOneWaypointAndTheTraceCarriesTheTask) {
   const nlohmann::json j = reach_json("--target 0.3 -0.3 0.8");
   EXPECT_EQ(j["waypoints"], 1);
   EXPECT_EQ(j["waypoints_passed"], 1);
-  const std::string out = (dir / "line.json").string();
+  const std::string out = (dir / "line-episode.json").string();
   ASSERT_EQ(run("reach --task " + file("line.json", kLine) + " --out " + out).status, 0);
   const nlohmann::json e = nlohmann::json::parse(slurp(out));
   EXPECT_EQ(e["task"]["waypoints"].size(), 3u);

@@ -47,7 +47,7 @@ std::string position_of(std::string_view text, std::size_t offset) {
 // are said apart, from the error's byte.
 std::string parse_problem(const std::string& what) {
   const std::size_t dash = what.find(" - ");
-  if (dash == std::string::npos) return "not valid JSON";
+  if (dash == std::string::npos) return "unexpected text";
   std::string problem = what.substr(dash + 3);
   const std::string last_read = "; last read: ";
   if (const std::size_t at = problem.find(last_read); at != std::string::npos) problem.replace(at, last_read.size(), " near ");
@@ -126,9 +126,11 @@ Json parse_json_text(std::string_view text, const std::string& where) {
   } catch (const RepeatedKey& r) {
     throw InputError(key_path(where, r.path) + ": the key appears twice in its object");
   } catch (const Json::parse_error& e) {
-    throw InputError(where + ": " + position_of(text, e.byte) + ": " + parse_problem(e.what()));
-  } catch (const Json::out_of_range&) {  // a number beyond double range
-    throw InputError(where + ": a number beyond the range of a double");
+    throw InputError(where + ": " + position_of(text, e.byte) + ": not valid JSON: " + parse_problem(e.what()));
+  } catch (const Json::out_of_range& e) {  // a number beyond double range: "number overflow parsing '1e400'"
+    const std::string what = e.what();
+    const std::size_t quote = what.find('\'');
+    throw InputError(where + ": a number beyond the range of a double" + (quote == std::string::npos ? "" : " (" + what.substr(quote) + ")"));
   }
 }
 

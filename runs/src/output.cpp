@@ -35,14 +35,15 @@ fs::path temporary_for(const fs::path& target) {
   return target.parent_path() / (temporary_prefix(target) + std::to_string(::getpid()) + "-" + std::to_string(made++));
 }
 
-// The process that wrote .NAME.tmpPID-K is gone: the temporary is left over.
+// The process that wrote .NAME.tmpPID-K (or .NAME.tmpPID, as older versions named them) is gone:
+// the temporary is left over.
 bool left_over(const std::string& entry, const std::string& prefix) {
   if (entry.compare(0, prefix.size(), prefix) != 0) return false;
   const std::string rest = entry.substr(prefix.size());
   const std::size_t dash = rest.find('-');
   const std::string digits = rest.substr(0, dash);
-  const bool index_ok = dash != std::string::npos && dash + 1 < rest.size() &&
-                        rest.find_first_not_of("0123456789", dash + 1) == std::string::npos;
+  const bool index_ok = dash == std::string::npos ||
+                        (dash + 1 < rest.size() && rest.find_first_not_of("0123456789", dash + 1) == std::string::npos);
   if (!index_ok || digits.empty() || digits.find_first_not_of("0123456789") != std::string::npos || digits.size() > 9)
     return false;
   const long pid = std::strtol(digits.c_str(), nullptr, 10);

@@ -270,7 +270,7 @@ struct RunRecord {
   long evaluations = 0;
   Evaluation train;
   std::optional<Evaluation> heldout;
-  std::optional<double> wall_time;  // seconds; none if unknown
+  std::string wall_time;  // seconds, a number as its file spells it; empty if unknown
 };
 
 // alpha.json's fitness value and counts (`counts`, the value under `value_key`) and its metrics.
@@ -288,17 +288,18 @@ Evaluation evaluation_of(const Json& counts, const char* value_key, const Json& 
   return e;
 }
 
-// The seconds in wall_time_s.txt; none, with a warning, where the file is not one number.
-std::optional<double> wall_time_of(const fs::path& file) {
+// The seconds in wall_time_s.txt as it spells them; empty, with a warning, where the file is not
+// one number.
+std::string wall_time_of(const fs::path& file) {
   std::error_code ec;
-  if (!fs::is_regular_file(file, ec)) return std::nullopt;
+  if (!fs::is_regular_file(file, ec)) return {};
   std::string text = read_input_file(file.string(), 64);
   while (!text.empty() && std::isspace(static_cast<unsigned char>(text.back()))) text.pop_back();
   char* end = nullptr;
   const double seconds = std::strtod(text.c_str(), &end);
-  if (!text.empty() && end == text.c_str() + text.size() && std::isfinite(seconds) && seconds >= 0) return seconds;
+  if (!text.empty() && end == text.c_str() + text.size() && std::isfinite(seconds) && seconds >= 0) return text;
   std::cerr << "study: " << file.string() << ": '" << text.substr(0, 40) << "' is not a number of seconds; its wall time is left empty\n";
-  return std::nullopt;
+  return {};
 }
 
 RunRecord read_record(const StudyRun& run) {
@@ -368,9 +369,7 @@ std::string runs_csv(const Study& study, const std::vector<RunRecord>& records, 
       << r.evaluations << ',' << r.train.episodes;
     if (r.heldout) s << ',' << r.heldout->episodes;
     for (const Metric& m : metrics) s << ',' << m.value(r);
-    s << ',';
-    if (r.wall_time) s << significant(*r.wall_time, "%.3f");
-    s << '\n';
+    s << ',' << r.wall_time << '\n';
   }
   return s.str();
 }
