@@ -84,10 +84,14 @@ void Island::start(int threads) {
   recorded(ga_.history().back());
 }
 
+// The migration that follows a generation is made at the start of the next step, not at the end of
+// its own: the state between two steps (what a checkpoint saves) is then the GA's as its last
+// history row recorded it, and a resumed run makes the migration the paused one still owed, with
+// the same population, so on every island it sends and takes in what an uninterrupted run does.
+// The last generation has no next step, so no migration follows it.
 void Island::step(int threads) {
+  if (migrates_after(migration_, ga_.history().back().generation)) migrate();
   ga_.step(threads);
-  const int generation = ga_.history().back().generation;
-  if (!ga_.finished() && migrates_after(migration_, generation)) migrate();
   recorded(ga_.history().back());
 }
 
@@ -121,8 +125,17 @@ void Island::restore(const Json& state, const std::string& where) {
   if (island != network_.rank())
     throw InputError(key_path(where, "island") + ": the checkpoint of island " + std::to_string(island) +
                      ", read by island " + std::to_string(network_.rank()));
-  std::vector<MigrationRecord> migrations = migrations_from_json(required(state, "migrations", where), key_path(where, "migrations"));
+  const std::string migrations_where = key_path(where, "migrations");
+  std::vector<MigrationRecord> migrations = migrations_from_json(required(state, "migrations", where), migrations_where);
   ga_.restore(required(state, "ga", where), key_path(where, "ga"));
+  // Between two steps the island has made the migration after every earlier generation the
+  // settings name, and not yet the one after its own generation (the next step makes it).
+  std::string expected, got;
+  for (int g = 1; g < ga_.history().back().generation; ++g)
+    if (migrates_after(migration_, g)) expected += (expected.empty() ? "" : ", ") + std::to_string(g);
+  for (const MigrationRecord& m : migrations) got += (got.empty() ? "" : ", ") + std::to_string(m.generation);
+  if (got != expected)
+    throw InputError(migrations_where + ": expected migrations after generations [" + expected + "], got [" + got + "]");
   migrations_ = std::move(migrations);
 }
 

@@ -51,23 +51,28 @@ std::vector<Individual> population_of(const Json& state) {
 }
 
 TEST(Island, MigrantsAreTheSendersBestAndReplaceTheReceiversWorst) {
-  Island island = sphere_island(3, {1, 1, Topology::ring});
+  // Every individual an elite: a generation replaces nobody, so the population after the step that
+  // migrated is what the migration left, and the sender's between steps is what it sent.
+  GaSettings s;
+  s.population = 10;
+  s.elites = 10;
+  s.generations = 3;
+  Island island(Ga(Sphere{}, s, island_seed(7, network().rank())), network(), {1, 1, Topology::ring});
   island.start(1);
-  island.step(1);  // a generation, then one migrant each way
+  island.step(1);
+  EXPECT_TRUE(island.migrations().empty()) << "the migration after generation 1 is the next step's";
+  const Json sender = previous_islands_state(island);
+  island.step(1);  // one migrant each way, then generation 2
   ASSERT_EQ(island.migrations().size(), 1u);
   EXPECT_EQ(island.migrations()[0].generation, 1);
   EXPECT_EQ(island.migrations()[0].in, 1);
   EXPECT_EQ(island.migrations()[0].out, 1);
-  // The sender's best of generation 1 (its record was made before the migration) is now in this
-  // island's population: islands of different seeds share no genes otherwise.
-  const Json sender = previous_islands_state(island);
-  const double sender_best = sender.at("ga").at("history").back().at("best").get<double>();
+  // The sender's best of generation 1 is now in this island's population: islands of different
+  // seeds share no genes otherwise.
   const std::vector<Individual> theirs = population_of(sender);
-  const auto best = std::find_if(theirs.begin(), theirs.end(),
-                                 [&](const Individual& i) { return i.evaluation.fitness == sender_best; });
-  ASSERT_NE(best, theirs.end());
+  EXPECT_EQ(theirs.front().evaluation.fitness, sender.at("ga").at("history").back().at("best").get<double>());
   const std::vector<Individual> mine = population_of(island.state_json());
-  EXPECT_TRUE(std::any_of(mine.begin(), mine.end(), [&](const Individual& i) { return i.genes == best->genes; }));
+  EXPECT_TRUE(std::any_of(mine.begin(), mine.end(), [&](const Individual& i) { return i.genes == theirs.front().genes; }));
   EXPECT_TRUE(std::is_sorted(mine.begin(), mine.end(), [](const Individual& a, const Individual& b) {
     return a.evaluation.fitness < b.evaluation.fitness;
   }));
@@ -78,16 +83,22 @@ TEST(Island, TheSameRunGivesTheSameBitsOnOneAndTwoThreads) {
   EXPECT_EQ(run_to_end(sphere_island(8, full), 1).state_json().dump(), run_to_end(sphere_island(8, full), 2).state_json().dump());
 }
 
+// Paused after every step, at and between migrations, with migration after every generation and
+// after every second one.
 TEST(Island, AResumedIslandEndsWhereAnUninterruptedOneDoes) {
-  const MigrationSettings ring{2, 2, Topology::ring};
-  const std::string uninterrupted = run_to_end(sphere_island(8, ring), 1).state_json().dump();
-  Island first = sphere_island(8, ring);
-  first.start(1);
-  for (int g = 0; g < 3; ++g) first.step(1);  // paused between two migrations
-  Island resumed = sphere_island(8, ring);
-  resumed.restore(Json::parse(first.state_json().dump()), "checkpoint");
-  while (!resumed.finished()) resumed.step(1);
-  EXPECT_EQ(resumed.state_json().dump(), uninterrupted);
+  for (int every : {1, 2}) {
+    const MigrationSettings migration{every, 2, Topology::ring};
+    const std::string uninterrupted = run_to_end(sphere_island(8, migration), 1).state_json().dump();
+    for (int pause = 1; pause < 8; ++pause) {
+      Island first = sphere_island(8, migration);
+      first.start(1);
+      for (int g = 0; g < pause; ++g) first.step(1);
+      Island resumed = sphere_island(8, migration);
+      resumed.restore(Json::parse(first.state_json().dump()), "checkpoint");
+      while (!resumed.finished()) resumed.step(1);
+      EXPECT_EQ(resumed.state_json().dump(), uninterrupted) << "migration every " << every << ", paused after " << pause;
+    }
+  }
 }
 
 TEST(Island, RefusesTheCheckpointOfAnotherIslandOrIslandCount) {
@@ -104,6 +115,28 @@ TEST(Island, RefusesTheCheckpointOfAnotherIslandOrIslandCount) {
   Json other_island = island.state_json();
   other_island["island"] = 1 - network().rank();
   EXPECT_THROW(sphere_island(4, {2, 2, Topology::ring}).restore(other_island, "c.json"), InputError);
+}
+
+TEST(Island, RefusesACheckpointWhoseMigrationsAreNotTheOnesBeforeItsGeneration) {
+  const MigrationSettings migration{2, 2, Topology::ring};
+  Island island = sphere_island(6, migration);
+  island.start(1);
+  for (int g = 0; g < 4; ++g) island.step(1);  // at generation 4: the migration after 2 made, the one after 4 not yet
+  const Json state = island.state_json();
+  EXPECT_NO_THROW(sphere_island(6, migration).restore(state, "c.json"));
+  Json made_early = state;
+  made_early["migrations"].push_back({4, 2, 2});
+  Json one_missing = state;
+  one_missing["migrations"] = Json::array();
+  for (const Json& bad : {made_early, one_missing}) {
+    try {
+      sphere_island(6, migration).restore(bad, "c.json");
+      ADD_FAILURE() << "accepted migrations " << bad["migrations"].dump();
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("c.json: migrations: expected migrations after generations [2]"), std::string::npos)
+          << e.what();
+    }
+  }
 }
 
 // The smoke preset on 2 islands from `seed`: the best champion over both islands, on rank 0 (which

@@ -57,7 +57,9 @@ class Island final : public Optimizer {
   std::string name() const override { return ga_.name() + " island " + std::to_string(network_.rank()); }
   void start(int threads) override;
   bool finished() const override { return ga_.finished(); }
-  void step(int threads) override;  // a generation, then the migration that follows it, if any
+  // The migration that follows the last generation, if the settings name it, then a generation:
+  // between two steps the population is the one the last history row recorded.
+  void step(int threads) override;
   const Problem& problem() const override { return ga_.problem(); }
   const Individual& champion() const override { return ga_.champion(); }
   const std::vector<GenerationRecord>& history() const override { return ga_.history(); }
@@ -67,7 +69,8 @@ class Island final : public Optimizer {
   bool pausable() const override { return true; }
   std::string format() const override { return kIslandCheckpointFormat; }
   // The GA's state with the island's place in the run and its migrations; restore() refuses a
-  // state written by another island or under another number of islands.
+  // state written by another island or under another number of islands, or whose migrations are
+  // not the ones made before its generation.
   Json state_json() const override;
   void restore(const Json& state, const std::string& where) override;
 
