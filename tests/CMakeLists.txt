@@ -55,10 +55,13 @@ if(jointly_with_mpi)
   add_test(NAME islands_on_two_ranks COMMAND ${JOINTLY_MPIRUN} -n 2 --oversubscribe $<TARGET_FILE:jointly_island_tests>)
   add_test(NAME islands_cli COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/mpi/islands_cli.sh ${JOINTLY_MPIRUN}
     $<TARGET_FILE:jointly> ${CMAKE_CURRENT_SOURCE_DIR}/data/islands_smoke.json)
-  set_tests_properties(islands_on_two_ranks islands_cli PROPERTIES TIMEOUT 300 RUN_SERIAL ON
+  # Paused after every generation of a run migrating after every one and of one migrating every 5.
+  add_test(NAME islands_resume_sweep COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/mpi/islands_resume_sweep.sh ${JOINTLY_MPIRUN}
+    $<TARGET_FILE:jointly> ${CMAKE_CURRENT_SOURCE_DIR}/data/islands_every1.json ${CMAKE_CURRENT_SOURCE_DIR}/data/islands_every5.json)
+  set_tests_properties(islands_on_two_ranks islands_cli islands_resume_sweep PROPERTIES TIMEOUT 300 RUN_SERIAL ON
     ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
 else()
-  foreach(name islands_on_two_ranks islands_cli)
+  foreach(name islands_on_two_ranks islands_cli islands_resume_sweep)
     add_test(NAME ${name} COMMAND sh -c "echo 'skipped: built without MPI (scripts/setup installs libopenmpi-dev)'; exit 77")
     set_tests_properties(${name} PROPERTIES SKIP_RETURN_CODE 77)
   endforeach()
