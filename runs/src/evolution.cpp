@@ -4,6 +4,7 @@
 #include <jointly/evolve/checkpoint.hpp>
 #include <jointly/runs/output.hpp>
 
+#include <algorithm>
 #include <iostream>
 #include <sstream>
 
@@ -228,27 +229,46 @@ Evolution::Evolution(const Robot& robot, const RunConfig& config, IslandNetwork*
   judges_curve_ = judge_ && !network_;
 }
 
-// Continues from the checkpoint when asked to and there is one, else starts afresh; on islands
-// every one resumes or none: an island whose checkpoint is refused stops the others before they
-// wait for it at the first migration.
+// Continues from the checkpoint when asked to and there is one, else starts afresh. Islands decide
+// together, before any of them says anything, and every one resumes or none: they resume when each
+// has its checkpoint, start afresh when none has one (rank 0 says so), and are refused otherwise:
+// a checkpoint missing (as under more ranks than the run had islands) or refused on any island
+// stops them all before they wait for each other at the first migration, rank 0 giving the first
+// reason in rank order as the one line, the others exiting quietly.
 Evolution::HeldoutCurve Evolution::start_or_resume(bool resume) {
+  const bool mine = resume && has_checkpoint();
+  const bool any = network_ ? !network_->all(!mine) : mine;
   std::string refused;
   HeldoutCurve curve;
   try {
-    if (resume && has_checkpoint()) {
+    if (any) {
+      if (!mine)
+        throw InputError("--resume: " + dir_.string() + " has checkpoints of other islands but no " +
+                         checkpoint_.filename().string() + " (resume under as many ranks as the run had islands)");
       const std::string where = checkpoint_.string();
       const Json run = restore_checkpoint(*optimizer_, read_json_file(where), where, result_config(config_));
       curve = curve_from_json(run, key_path(where, "run"));
     } else {
-      if (resume) std::cerr << "jointly: no checkpoint in " << dir_.string() << ", starting afresh\n";
+      if (resume && (!network_ || network_->rank() == 0))
+        std::cerr << "jointly: no checkpoint in " << dir_.string() << ", starting afresh\n";
       optimizer_->start(config_.threads);
     }
   } catch (const InputError& e) {
     if (!network_) throw;
     refused = e.what();
   }
-  if (network_ && !network_->all(refused.empty()))
-    throw InputError(refused.empty() ? "--resume: another island's checkpoint was refused" : refused);
+  if (network_ && !network_->all(refused.empty())) {
+    // Rank 0 says it here rather than main(), and before a barrier, so that the line is written
+    // before any rank exits: mpirun ends every rank once one exits with an error, and what a
+    // rank it ends had not yet written is lost.
+    const std::vector<std::string> reasons = network_->gather(refused);  // rank 0's: every island's
+    if (network_->rank() == 0) {
+      refused = *std::find_if(reasons.begin(), reasons.end(), [](const std::string& r) { return !r.empty(); });
+      std::cerr << "jointly: " << refused << std::endl;
+    }
+    network_->all(true);
+    throw InputErrorReportedElsewhere(refused.empty() ? "--resume: refused (rank 0 says why)" : refused);
+  }
   return curve;
 }
 

@@ -24,6 +24,8 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     std::cerr << "jointly: " << e.what() << " (see --help)\n";
     return 2;
+  } catch (const jointly::InputErrorReportedElsewhere&) {
+    return 2;
   } catch (const jointly::InputError& e) {
     std::cerr << "jointly: " << e.what() << "\n";
     return 2;

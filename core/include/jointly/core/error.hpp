@@ -12,4 +12,11 @@ class InputError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// An input problem already reported, by this process or another of the same run (on MPI islands
+// rank 0 says once why a resume is refused): the CLI exits with status 2 and prints nothing.
+class InputErrorReportedElsewhere : public InputError {
+ public:
+  using InputError::InputError;
+};
+
 }  // namespace jointly
