@@ -46,12 +46,6 @@ class Study : public testing::CliFixture {
     for (std::string line; std::getline(in, line);) kept += line.substr(0, line.rfind(',')) + "\n";
     return kept;
   }
-  static std::vector<std::string> lines(const std::string& text) {
-    std::istringstream in(text);
-    std::vector<std::string> all;
-    for (std::string line; std::getline(in, line);) all.push_back(line);
-    return all;
-  }
 };
 
 TEST_F(Study, RunsTheGridAsEvolveWouldAndSummarisesIt) {

@@ -31,12 +31,6 @@ class SurfacesHardening : public testing::CliFixture {
     return WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
   }
   static std::size_t fields(const std::string& line) { return static_cast<std::size_t>(std::count(line.begin(), line.end(), ',')) + 1; }
-  static std::vector<std::string> lines(const std::string& text) {
-    std::istringstream in(text);
-    std::vector<std::string> all;
-    for (std::string line; std::getline(in, line);) all.push_back(line);
-    return all;
-  }
 };
 
 TEST_F(SurfacesHardening, ViewRefusesToWriteItsPageOverTheEpisodeUnderAnyName) {

@@ -33,6 +33,14 @@ class CliFixture : public ::testing::Test {
     return (dir / name).string();
   }
 
+  // The lines of `text`, without their line ends.
+  static std::vector<std::string> lines(const std::string& text) {
+    std::istringstream in(text);
+    std::vector<std::string> all;
+    for (std::string line; std::getline(in, line);) all.push_back(line);
+    return all;
+  }
+
   static std::string slurp(const fs::path& p) {
     std::ifstream in(p);
     std::stringstream s;
