@@ -6,6 +6,7 @@ add_library(jointly_core
   src/episode.cpp
   src/hold.cpp
   src/model.cpp
+  src/segment_boxes.cpp
   src/speed.cpp
   src/support.cpp
   src/task.cpp)

@@ -1,6 +1,9 @@
 #include <jointly/core/episode.hpp>
 
+#include <jointly/core/segment_boxes.hpp>
+
 #include <algorithm>
+#include <cmath>
 #include <limits>
 #include <optional>
 #include <stdexcept>
@@ -49,31 +52,43 @@ std::size_t first_not_passed(const Task& task, std::size_t active, const Vec3& h
 // attractor never goes more than `lead` beyond the active waypoint, so a hand that falls behind it
 // still closes on it. The nearest of those segments, not the first one the hand projects inside:
 // where the path turns back on itself, a point on the way back also projects inside the way out,
-// `lead` short of itself, and the hand held still on such a point (its own attractor).
+// `lead` short of itself, and the hand held still on such a point (its own attractor). Of
+// segments equally near, the first. The segments are sought through their boxes
+// (segment_boxes.hpp), and the attractor's segment by bisection of the arc lengths, so that a
+// cycle's work does not grow with the waypoints within the switching radius or passed.
 struct PathFollower {
   std::vector<double> at;   // at[k]: the arc length from waypoint 0 to waypoint k
+  SegmentBoxes boxes;       // of the waypoints' segments
   std::size_t segment = 1;  // the segment waypoint[segment - 1] -> waypoint[segment] the hand is on
+  long long measured = 0;   // segments measured (Episode::path_segments_measured)
 
   double position(const std::vector<Vec3>& w, const Vec3& hand, std::size_t active) {
     double nearest = std::numeric_limits<double>::infinity(), arc = 0;
-    const std::size_t from = segment;
-    for (std::size_t k = from; k <= std::max(from, active); ++k) {
+    std::size_t found = segment;
+    const auto measure = [&](int index) {
+      ++measured;
+      const auto k = static_cast<std::size_t>(index);
       const Vec3 piece = w[k] - w[k - 1];
       const double length = at[k] - at[k - 1];
       const double along = length > 0 ? std::clamp((hand - w[k - 1]).dot(piece) / length, 0.0, length) : 0.0;
       const double distance = (hand - w[k - 1] - (length > 0 ? along / length : 0.0) * piece).squaredNorm();
-      if (distance < nearest) {
+      if (distance < nearest || (distance == nearest && k < found)) {
         nearest = distance;
         arc = at[k - 1] + along;
-        segment = k;
+        found = k;
       }
-    }
+      return std::sqrt(distance);
+    };
+    boxes.search(hand, static_cast<int>(segment), static_cast<int>(std::max(segment, active)),
+                 std::numeric_limits<double>::infinity(), measure);
+    segment = found;
     return arc;
   }
-  // The point at arc length `arc`, sought from segment `from` on.
+  // The point at arc length `arc`, sought from segment `from` on: on the first segment whose end
+  // is that far along (at[] never decreases), else the last waypoint.
   Vec3 point(const std::vector<Vec3>& w, double arc, std::size_t from) const {
-    std::size_t k = from;
-    while (k + 1 < w.size() && arc > at[k]) ++k;
+    const auto first = at.begin() + static_cast<std::ptrdiff_t>(from);
+    const std::size_t k = from + static_cast<std::size_t>(std::lower_bound(first, at.end() - 1, arc) - first);
     const double length = at[k] - at[k - 1];
     if (arc >= at[k] || length <= 0) return w[k];
     return w[k - 1] + (std::max(0.0, arc - at[k - 1]) / length) * (w[k] - w[k - 1]);
@@ -128,7 +143,7 @@ Episode run_episode(const Model& model, const Controller& controller, const Eige
     watched_at_start = watched();
   };
   const double lead = task.lead * task.switch_radius;
-  PathFollower path{std::vector<double>(beyond.size())};
+  PathFollower path{std::vector<double>(beyond.size()), SegmentBoxes(task.waypoints)};
   for (std::size_t k = 0; k < beyond.size(); ++k) path.at[k] = beyond[0] - beyond[k];
   for (e.cycles = 0;; ++e.cycles) {
     const Vec3 hand = world_point(model, state.kinematics, controller.hand);
@@ -198,6 +213,7 @@ Episode run_episode(const Model& model, const Controller& controller, const Eige
     e.vetoed_cycles += state.holds.vetoed;
   }
   e.waypoints_passed = static_cast<int>(active) + (e.outcome == Outcome::reached);
+  e.path_segments_measured = path.measured;
   if (!shared.balance) e.min_support_margin = 0;
   return e;
 }

@@ -27,16 +27,19 @@ double segment_distance(const Vec3& p, const Vec3& a, const Vec3& b) {
   return (p - (a + t * ab)).norm();
 }
 
-PathDeviation::PathDeviation(const std::vector<Vec3>& waypoints) : path_(waypoints.size() + 1, Vec3::Zero()) {
-  std::copy(waypoints.begin(), waypoints.end(), path_.begin() + 1);
-}
+PathDeviation::PathDeviation(const std::vector<Vec3>& waypoints) : waypoints_(waypoints), boxes_(waypoints) {}
 
 void PathDeviation::observe(const Vec3& hand) {
-  if (seen_ == 0) path_.front() = hand;
-  // The nearest of all segments, not the active one's: cutting a corner through the next segment
-  // is on the path.
-  double distance = std::numeric_limits<double>::infinity();
-  for (std::size_t k = 1; k < path_.size(); ++k) distance = std::min(distance, segment_distance(hand, path_[k - 1], path_[k]));
+  if (seen_ == 0) start_ = hand;
+  double distance = std::numeric_limits<double>::infinity();  // no segment without a waypoint
+  if (!waypoints_.empty()) {
+    distance = std::min(distance, segment_distance(hand, start_, waypoints_.front()));
+    ++measured_;
+    distance = boxes_.search(hand, 1, static_cast<int>(waypoints_.size()) - 1, distance, [&](int k) {
+      ++measured_;
+      return segment_distance(hand, waypoints_[static_cast<std::size_t>(k) - 1], waypoints_[static_cast<std::size_t>(k)]);
+    });
+  }
   max_ = std::max(max_, distance);
   sum_ += distance;
   ++seen_;

@@ -70,6 +70,9 @@ struct Episode {
   // nothing measured). Below 0 the episode ends as collided, a failure like fell.
   double min_clearance_obstacles = std::numeric_limits<double>::infinity();
   double min_clearance_self = std::numeric_limits<double>::infinity();
+  // The path segments the attractor's search measured (the work of following the path, for
+  // tests: a few per cycle, however many waypoints the task has).
+  long long path_segments_measured = 0;
   std::vector<CycleRecord> trace;
 };
 

@@ -28,6 +28,7 @@
 #pragma once
 
 #include <jointly/core/episode.hpp>
+#include <jointly/core/segment_boxes.hpp>
 #include <jointly/core/task.hpp>
 
 #include <vector>
@@ -60,18 +61,26 @@ inline constexpr double kSpeedSettling = 0.2;  // s: the speed error leaves out 
 inline constexpr double kGravity = 9.81;  // m/s^2, along -z of the world frame
 
 // The hand's distance from the desired path, observed state by state; the first hand position
-// observed is where the path starts.
+// observed is where the path starts. The distance is the smallest over all of the path's segments
+// (a hand that cuts a corner through a later segment is on the path), sought through the boxes of
+// the waypoints' segments (core/segment_boxes.hpp): an observation measures the few segments whose
+// boxes could hold a nearer point, not all of them, and gets the same smallest distance.
 class PathDeviation {
  public:
   explicit PathDeviation(const std::vector<Vec3>& waypoints);
   void observe(const Vec3& hand);
   double max() const { return max_; }
   double mean() const { return seen_ > 0 ? sum_ / seen_ : 0.0; }
+  // The segments measured (segment_distance) in all observations so far: the work, for tests.
+  long long segments_measured() const { return measured_; }
 
  private:
-  std::vector<Vec3> path_;  // the start, then the waypoints
+  std::vector<Vec3> waypoints_;
+  SegmentBoxes boxes_;  // of the waypoints' segments; the start's segment is measured apart
+  Vec3 start_ = Vec3::Zero();
   double max_ = 0, sum_ = 0;
   int seen_ = 0;
+  long long measured_ = 0;
 };
 
 // Distance from p to the segment [a, b].
