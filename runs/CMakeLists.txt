@@ -2,7 +2,7 @@
 set(heldout_cpp ${CMAKE_CURRENT_BINARY_DIR}/builtin_scenarios.cpp)
 jointly_embed(${heldout_cpp} builtin_heldout_scenario=${CMAKE_CURRENT_SOURCE_DIR}/configs/scenarios/hrp2_heldout.json)
 
-add_library(jointly_runs src/cli_common.cpp src/compare_command.cpp src/evolution.cpp src/evolve_command.cpp src/output.cpp
+add_library(jointly_runs src/cli_common.cpp src/compare_command.cpp src/evolution.cpp src/episode_file.cpp src/evolve_command.cpp src/output.cpp
   src/progress.cpp src/reach_command.cpp src/robot_command.cpp src/run_config.cpp ${heldout_cpp})
 target_sources(jointly_runs PRIVATE src/certify_command.cpp src/sample_targets_command.cpp src/study_command.cpp
   src/tolerance_command.cpp)

@@ -25,10 +25,17 @@ std::string read_input_file(const std::string& path, std::size_t max_bytes) {
   const auto status = std::filesystem::status(path, ec);  // follows symlinks; a loop is an error
   if (ec) throw InputError(path + ": cannot open the file (" + ec.message() + ")");
   if (std::filesystem::is_directory(status)) throw InputError(path + ": is a directory, not a file");
+  // A regular file's size is known: one too large is refused unread, and the content takes its
+  // size once instead of growing to it (twice the size, for a moment, at the last doubling).
+  std::string content;
+  if (std::filesystem::is_regular_file(status)) {
+    const auto size = std::filesystem::file_size(path, ec);
+    if (!ec && size > max_bytes) throw InputError(path + ": larger than the limit of " + mebibytes(max_bytes));
+    if (!ec) content.reserve(static_cast<std::size_t>(size));
+  }
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path + ": cannot open the file (" + std::strerror(errno) + ")");
   // Read in blocks up to the limit, so that an endless file (/dev/zero, a pipe) stops there.
-  std::string content;
   char block[1 << 16];
   while (in.read(block, sizeof block) || in.gcount() > 0) {
     content.append(block, static_cast<std::size_t>(in.gcount()));

@@ -82,6 +82,32 @@ void write_files_atomically(const std::vector<OutputFile>& files) {
   }
 }
 
+void stream_file_atomically(const std::string& path, const std::function<void(std::ostream&)>& write) {
+  remove_left_over_temporaries(path);
+  const fs::path temporary = temporary_for(path);
+  std::error_code ec;
+  if (fs::is_directory(path, ec)) throw InputError(path + ": cannot write the file");
+  bool written = false;
+  try {
+    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
+    if (out) write(out);
+    out.flush();
+    written = static_cast<bool>(out);
+  } catch (...) {
+    remove_all({temporary});
+    throw;
+  }
+  if (!written) {
+    remove_all({temporary});
+    throw InputError(path + ": cannot write the file");
+  }
+  fs::rename(temporary, path, ec);
+  if (ec) {
+    remove_all({temporary});
+    throw InputError(path + ": cannot write the file (" + ec.message() + ")");
+  }
+}
+
 void write_file_atomically(const std::string& path, const std::string& content) { write_files_atomically({{path, content}}); }
 
 std::string json_output_text(const nlohmann::json& json, const std::string& where, int indent) {

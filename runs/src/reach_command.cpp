@@ -8,6 +8,7 @@
 #include <jointly/fitness/scenario.hpp>
 #include <jointly/fitness/task_file.hpp>
 #include <jointly/runs/commands.hpp>
+#include <jointly/runs/episode_file.hpp>
 #include <jointly/robots/shape_json.hpp>
 #include <jointly/runs/output.hpp>
 
@@ -119,43 +120,6 @@ Json skeleton_json(const Model& model) {
   return {{"bodies", names}, {"parents", parents}};
 }
 
-Json trace_json(const Robot& robot, const Episode& e, SpeedProfile::Mode speed_mode) {
-  const Model& model = robot.model;
-  Json joints = Json::array();
-  for (const JointModel& j : model.joints) joints.push_back(j.name);
-  Data data = make_data(model);
-  Json cycles = Json::array();
-  for (const CycleRecord& r : e.trace) {
-    set_configuration(model, data, r.q);
-    forward_kinematics(model, data);
-    Json bodies = Json::array({json_of(model.world_from_root.translation)});
-    for (const Frame& f : data.world_from_body) bodies.push_back(json_of(f.translation));
-    Json cycle = {{"q", std::vector<double>(r.q.data(), r.q.data() + r.q.size())},
-                  {"hand", json_of(r.hand)},
-                  {"com", json_of(r.com)},
-                  {"gamma", r.gamma},
-                  {"target_distance", r.target_distance},
-                  {"com_distance", r.com_distance},
-                  {"support_margin", r.support_margin},
-                  {"waypoint", r.waypoint},
-                  {"detour", r.detour},
-                  {"hand_speed", r.hand_speed},
-                  {"bodies", bodies}};
-    put_clearance(cycle, "clearance_obstacles", r.clearance_obstacles);
-    put_clearance(cycle, "clearance_self", r.clearance_self);
-    if (r.speed_gain.size() > 0) {
-      cycle["desired_speed"] = r.desired_speed;
-      // Central mode: the one K_s; distributed: every agent's K_s,i, in the joints' order.
-      if (speed_mode == SpeedProfile::Mode::central)
-        cycle["speed_gain"] = r.speed_gain[0];
-      else
-        cycle["speed_gains"] = std::vector<double>(r.speed_gain.data(), r.speed_gain.data() + r.speed_gain.size());
-    }
-    cycles.push_back(cycle);
-  }
-  return {{"joints", joints}, {"skeleton", skeleton_json(model)}, {"trace", cycles}};
-}
-
 // The robot's shapes at the cycle of the episode's smallest clearance (its last cycle where none
 // was measured), for the picture of the closest approach.
 Json closest_approach_json(const Robot& robot, const Episode& e) {
@@ -174,6 +138,49 @@ Json closest_approach_json(const Robot& robot, const Episode& e) {
   return j;
 }
 
+// The episode file but its trace (episode_file.hpp writes that): the summary, the task, the
+// period, the support polygon, the joints, the skeleton and the closest approach.
+Json episode_head(const Robot& robot, const Task& task, const Controller& controller, const Episode& e,
+                  const MotionMetrics& m, const WorstReversingJoint& worst) {
+  Json head = summary_json(robot, task, e, m, worst);
+  head["task"] = task_json(task);
+  head["period"] = controller.period;
+  head["support_polygon"] = Json::array();
+  for (const Vec2& v : controller.support.vertices) head["support_polygon"].push_back({v.x(), v.y()});
+  if (!controller.support.empty()) head["support_centre"] = {controller.support.centre.x(), controller.support.centre.y()};
+  head["joints"] = Json::array();
+  for (const JointModel& j : robot.model.joints) head["joints"].push_back(j.name);
+  head["skeleton"] = skeleton_json(robot.model);
+  if (!robot.collision.empty() && !e.trace.empty()) head["closest_approach"] = closest_approach_json(robot, e);
+  return head;
+}
+
+std::string mebibytes_up(long double bytes) {
+  return std::to_string(static_cast<long long>(std::ceil(bytes / (1 << 20)))) + " MiB";
+}
+
+// Before the episode: the largest file that --max-cycles allows (every cycle recorded, every
+// number at its widest, every key that any episode of the task writes) must be one view reads.
+void check_episode_size(long long max_cycles, const Robot& robot, const Task& task, const Controller& controller,
+                        const Eigen::VectorXd& q0) {
+  Episode widest;  // of the keys and strings any episode of the task has: the longest outcome name,
+  widest.outcome = Outcome::cycle_limit;  // clearances measured, a worst joint of the longest name
+  widest.min_clearance_obstacles = widest.min_clearance_self = 0;
+  widest.trace.push_back(CycleRecord{q0, Vec3::Zero(), Vec3::Zero()});
+  WorstReversingJoint worst;
+  for (int i = 0; i < robot.model.size(); ++i)
+    if (worst.joint < 0 || robot.model.joints[i].name.size() > robot.model.joints[worst.joint].name.size()) worst = {i, 1};
+  const EpisodeSizeBound bound = episode_size_bound(episode_head(robot, task, controller, widest, {}, worst), robot.model,
+                                                    task.speed.shape != SpeedProfile::Shape::none, task.speed.mode);
+  const long long records = max_cycles + 1;  // the cycles and the final state
+  if (bound.bytes(records) <= kMaxEpisodeBytes) return;
+  const long long fits = bound.records_within(kMaxEpisodeBytes) - 1;
+  throw InputError("--max-cycles " + std::to_string(max_cycles) + ": the episode file (--out) could take up to " +
+                   mebibytes_up(bound.bytes(records)) + ", more than the " + mebibytes_up(kMaxEpisodeBytes) +
+                   " that jointly view reads; " +
+                   (fits >= 1 ? "the largest --max-cycles that fits is " + std::to_string(fits) : "no --max-cycles fits this task"));
+}
+
 void run(ReachCommand c) {
   const Task task = task_of(c);
   if (!c.out_file.empty()) check_writable_file(c.out_file);
@@ -188,23 +195,15 @@ void run(ReachCommand c) {
   // (clearance.hpp); the motion is the same with the cull.
   controller.clearance.cull = false;
   c.episode.record = !c.out_file.empty();
+  if (c.episode.record) check_episode_size(c.episode.max_cycles, robot, task, controller, q0);
   MetricsRecorder recorder(robot.model, controller.period, task);
   const Episode e = run_episode(robot.model, controller, q0, task, c.episode,
                                 [&recorder](const CycleState& s) { recorder.observe(s); });
   const MotionMetrics& m = recorder.metrics();
   const WorstReversingJoint worst = recorder.worst_reversing_joint();
   Json summary = summary_json(robot, task, e, m, worst);
-  if (!c.out_file.empty()) {
-    Json full = summary;
-    full["task"] = task_json(task);
-    full["period"] = controller.period;
-    full["support_polygon"] = Json::array();
-    for (const Vec2& v : controller.support.vertices) full["support_polygon"].push_back({v.x(), v.y()});
-    if (!controller.support.empty()) full["support_centre"] = {controller.support.centre.x(), controller.support.centre.y()};
-    full.update(trace_json(robot, e, task.speed.mode));
-    if (!robot.collision.empty() && !e.trace.empty()) full["closest_approach"] = closest_approach_json(robot, e);
-    write_json_atomically(c.out_file, full);
-  }
+  if (!c.out_file.empty())
+    write_episode_file(c.out_file, episode_head(robot, task, controller, e, m, worst), robot.model, e, task.speed.mode);
   if (c.json) {
     std::cout << json_output_text(summary, "summary");
     return;

@@ -11,6 +11,7 @@
 #include <jointly/fitness/scenario.hpp>
 #include <jointly/robots/json_input.hpp>
 #include <jointly/runs/commands.hpp>
+#include <jointly/runs/episode_file.hpp>
 #include <jointly/runs/output.hpp>
 
 #include <cmath>
@@ -261,7 +262,8 @@ void run(const ViewCommand& c) {
     if (fs::path(out_file) == fs::path(episode_file)) throw InputError(out_file + ": --out would overwrite the episode");
   check_writable_file(out_file);
   Json episodes = Json::array();
-  for (const std::string& episode_file : c.episode_files) episodes.push_back(view_data(read_json_file(episode_file), episode_file));
+  for (const std::string& episode_file : c.episode_files)
+    episodes.push_back(view_data(parse_json_text(read_input_file(episode_file, kMaxEpisodeBytes), episode_file), episode_file));
   const ThreeModules three = read_three();
   write_file_atomically(out_file, fill(viewer_page_template(), {{"IMPORT_MAP", import_map(three)},
                                                                 {"EPISODES", script_json({{"episodes", episodes}}, out_file)},

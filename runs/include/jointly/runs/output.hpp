@@ -2,7 +2,9 @@
 // number that is not finite (JSON would say null).
 #pragma once
 
+#include <functional>
 #include <nlohmann/json.hpp>
+#include <ostream>
 #include <string>
 #include <vector>
 
@@ -20,6 +22,10 @@ struct OutputFile {
 void write_files_atomically(const std::vector<OutputFile>& files);
 void write_file_atomically(const std::string& path, const std::string& content);
 void write_json_atomically(const std::string& path, const nlohmann::json& json);
+// The same for a file too large to hold as a string: `write` streams its content. If `write`
+// throws (the exception is passed on) or the stream fails, the temporary is removed and the
+// target is not touched.
+void stream_file_atomically(const std::string& path, const std::function<void(std::ostream&)>& write);
 
 // The text of JSON output; a number that is not finite is an InputError naming `where` and the key.
 std::string json_output_text(const nlohmann::json& json, const std::string& where, int indent = 2);
