@@ -1,7 +1,8 @@
 // Episode files and their size limit (runs/episode_file.hpp, kMaxEpisodeBytes): reach refuses up
 // front a --max-cycles whose file view could not read, saying the size and the largest that fits;
 // the default and a slow hand-speed episode fit; reach streams its trace into the file rather
-// than holding it as a JSON document; and view refuses a file over the limit.
+// than holding it as a JSON document; and view reads an episode longer than the general JSON
+// limit allows, keeping a sample of its cycles, in memory about the file's size.
 #include <jointly/runs/episode_file.hpp>
 
 #include "support/cli_fixture.hpp"
@@ -28,6 +29,20 @@ std::string circle_task(int n) {
   s.precision(17);
   s << R"({"curve": {"circle": {"centre": [0.3, -0.2, 0.9], "normal": [1, 0, 0], "radius": 0.1}, "spacing": )"
     << 2 * std::numbers::pi * 0.1 / (n - 1) * (1 + 1e-6) << "}}";
+  return s.str();
+}
+
+// Six times round a circle of 40 points, sampled every 2 mm: at 0.012 m/s longer than 60,000
+// cycles.
+std::string loops_task() {
+  std::ostringstream s;
+  s.precision(17);
+  s << R"({"curve": {"polyline": [)";
+  for (int k = 0; k <= 6 * 40; ++k) {
+    const double t = 2 * std::numbers::pi * k / 40;
+    s << (k > 0 ? ", " : "") << "[0.3, " << -0.2 - 0.1 * std::sin(t) << ", " << 0.9 + 0.1 * std::cos(t) << "]";
+  }
+  s << R"(], "spacing": 0.002}})";
   return s.str();
 }
 
@@ -115,6 +130,36 @@ TEST_F(EpisodeSizeCli, ReachStreamsItsTraceIntoTheFile) {
   // What the episode adds to the run's memory is its records, not their text.
   EXPECT_LT(slow.peak_kib - one.peak_kib, static_cast<long>(size / 2 / 1024))
       << slow.peak_kib << " KiB against " << one.peak_kib << " for one cycle, for a file of " << size << " bytes";
+}
+
+TEST_F(EpisodeSizeCli, ViewReadsAnEpisodeLargerThanTheGeneralJsonLimitInAboutItsSize) {
+  const std::string episode = (dir / "long.json").string(), page = (dir / "long.html").string();
+  const CliResult r = run("reach --task " + file("loops.json", loops_task()) +
+                          " --speed 0.012 --speed-mode distributed --max-cycles 23000 --out " + episode);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto size = fs::file_size(episode);
+  ASSERT_GT(size, kMaxJsonBytes);  // what view read with the general JSON limit
+  const std::string short_episode = (dir / "short.json").string();
+  ASSERT_EQ(run("reach --target 0.25 -0.15 0.05 --max-cycles 40 --out " + short_episode).status, 0);
+  const Measured small = run_measured("view " + short_episode + " --out " + (dir / "short.html").string());
+  if (small.result.err.find("scripts/setup") != std::string::npos) GTEST_SKIP() << "three.js is not in its cache: run scripts/setup";
+  const Measured v = run_measured("view " + episode + " --out " + page);
+  ASSERT_EQ(v.result.status, 0) << v.result.err;
+  // The file's text is held and its records are read from it one at a time: what the episode adds
+  // to view's memory is about the file's size, where a JSON document of the records took about
+  // three times that.
+  EXPECT_LT(v.peak_kib - small.peak_kib, static_cast<long>(3 * size / 2 / 1024))
+      << v.peak_kib << " KiB against " << small.peak_kib << " for a short episode, for a file of " << size << " bytes";
+  const std::string text = slurp(page);
+  const std::string open = "<script type=\"application/json\" id=\"episodes\">";
+  const std::size_t at = text.find(open) + open.size();
+  const nlohmann::json shown = nlohmann::json::parse(text.substr(at, text.find("</script>", at) - at))["episodes"][0];
+  EXPECT_EQ(shown["records"], 23001);
+  ASSERT_EQ(shown["frames"]["cycle"].size(), 5000u);
+  EXPECT_EQ(shown["frames"]["cycle"].front(), 0);
+  EXPECT_EQ(shown["frames"]["cycle"].back(), 23000);
+  EXPECT_EQ(shown["frames"]["bodies"].size(), 5000u);
+  EXPECT_EQ(shown["series"]["hand_speed"].size(), 5000u);
 }
 
 TEST_F(EpisodeSizeCli, AnEpisodeFileOverTheLimitIsRefusedUnread) {

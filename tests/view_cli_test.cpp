@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cstdlib>
 
 namespace jointly {
@@ -148,6 +149,59 @@ TEST_F(ViewCli, SeveralEpisodesShareOnePage) {
   EXPECT_EQ(episodes[1]["source"], "longer.json");
   EXPECT_EQ(episodes[0]["frames"]["hand"].size(), 41u);
   EXPECT_EQ(episodes[1]["frames"]["hand"].size(), 61u);
+}
+
+// A long episode: the reach's records over and over, 6,001 of them, on a skeleton of one body so
+// that the file stays small; each record's target_distance is its index in thousandths.
+json long_episode(json e) {
+  const json short_trace = e["trace"];
+  e["skeleton"] = {{"bodies", {"root"}}, {"parents", {-1}}};
+  e["joints"] = json::array();
+  e["trace"] = json::array();
+  for (int k = 0; k < 6001; ++k) {
+    json cycle = short_trace[static_cast<std::size_t>(k) % short_trace.size()];
+    cycle["q"] = json::array();
+    cycle["bodies"] = {cycle["hand"]};
+    cycle["target_distance"] = 0.001 * k;
+    e["trace"].push_back(cycle);
+  }
+  return e;
+}
+
+TEST_F(ViewCli, ALongEpisodesPageHoldsAnEvenSampleOfItsCyclesAndEveryRecordIsChecked) {
+  const json e = long_episode(episode());
+  // The sample: 5,000 frames, frame k the record floor(k 6000 / 4999).
+  std::vector<std::size_t> kept;
+  for (std::size_t k = 0; k < 5000; ++k) kept.push_back(k * 6000 / 4999);
+  std::size_t left_out = 0;
+  while (std::find(kept.begin(), kept.end(), left_out) != kept.end()) ++left_out;
+  // A record the page leaves out is checked all the same.
+  json bad = e;
+  bad["trace"][left_out]["bodies"] = json::array();
+  expect_rejected("view " + file("bad.json", bad.dump()) + " --out " + page_file,
+                  {"bad.json", "trace[" + std::to_string(left_out) + "].bodies", "0 entries"});
+  EXPECT_FALSE(fs::exists(page_file));
+
+  if (!three_available()) GTEST_SKIP() << "three.js is not in its cache: run scripts/setup";
+  const CliResult r = run("view " + file("long.json", e.dump()) + " --out " + page_file);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const json view = json::parse(script_body(slurp(page_file), "<script type=\"application/json\" id=\"episodes\">"))["episodes"][0];
+  EXPECT_EQ(view["records"], 6001);
+  ASSERT_EQ(view["frames"]["cycle"].size(), kept.size());
+  ASSERT_EQ(view["series"]["target_distance"].size(), kept.size());
+  ASSERT_EQ(view["frames"]["bodies"].size(), kept.size());
+  for (std::size_t k = 0; k < kept.size(); ++k) {
+    ASSERT_EQ(view["frames"]["cycle"][k], kept[k]) << "frame " << k;
+    ASSERT_NEAR(view["series"]["target_distance"][k].get<double>(), 0.001 * static_cast<double>(kept[k]), 1e-12) << "frame " << k;
+    ASSERT_NEAR(view["frames"]["hand"][k][0].get<double>(), e["trace"][kept[k]]["hand"][0].get<double>(), 5e-6);
+  }
+  EXPECT_EQ(kept.front(), 0u);
+  EXPECT_EQ(kept.back(), 6000u);  // the first and the last are among them
+  // A short episode's frames are every record, in order.
+  ASSERT_EQ(run("view " + episode_file + " --out " + page_file).status, 0);
+  const json short_view = json::parse(script_body(slurp(page_file), "<script type=\"application/json\" id=\"episodes\">"))["episodes"][0];
+  ASSERT_EQ(short_view["frames"]["cycle"].size(), 41u);
+  for (std::size_t k = 0; k < 41; ++k) EXPECT_EQ(short_view["frames"]["cycle"][k], k);
 }
 
 TEST_F(ViewCli, AFileThatIsNotAnEpisodeIsRefused) {

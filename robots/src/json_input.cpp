@@ -45,11 +45,13 @@ std::string read_input_file(const std::string& path, std::size_t max_bytes) {
   return content;
 }
 
-Json parse_json_text(std::string_view text, const std::string& where) {
-  const Json::parser_callback_t limit_depth = [](int depth, Json::parse_event_t event, Json&) {
+Json parse_json_text(std::string_view text, const std::string& where) { return parse_json_text(text, where, nullptr); }
+
+Json parse_json_text(std::string_view text, const std::string& where, const Json::parser_callback_t& filter) {
+  const Json::parser_callback_t limit_depth = [&filter](int depth, Json::parse_event_t event, Json& parsed) {
     if ((event == Json::parse_event_t::object_start || event == Json::parse_event_t::array_start) && depth >= kMaxJsonDepth)
       throw TooDeep{};
-    return true;
+    return !filter || filter(depth, event, parsed);
   };
   try {
     return Json::parse(text.begin(), text.end(), limit_depth);

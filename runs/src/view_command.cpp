@@ -17,7 +17,9 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <map>
 #include <memory>
+#include <optional>
 #include <set>
 
 namespace jointly {
@@ -39,6 +41,13 @@ struct ViewCommand {
 // (Dividing by a power of ten gives the double nearest the decimal: 0.3, not 0.30000000000000004.)
 double rounded(double v, double per_unit) { return std::round(v * per_unit) / per_unit; }
 constexpr double kPositionsPerMetre = 1e5, kReadingsPerUnit = 1e6;
+
+// The most frames the page holds of an episode: more than the 4,001 records of a default reach,
+// and some 5 MB of page for HRP-2. A longer episode is shown by this many of its cycles, evenly
+// spaced, the first and the last among them (the page says so): its page stays that size and
+// plays as smoothly, and view's memory stays about the file's size (the records are read one at
+// a time from its text, never held as one JSON document).
+constexpr std::size_t kMaxPageFrames = 5000;
 
 void append_point(Json& out, const Vec3& p) {
   for (int k = 0; k < 3; ++k) out.push_back(rounded(p[k], kPositionsPerMetre));
@@ -81,25 +90,81 @@ Skeleton read_skeleton(const Json& skeleton, const std::string& where) {
   return s;
 }
 
-// The per-cycle readings the page shows: every key that is a number in every cycle.
-std::set<std::string> reading_keys(const Json& trace) {
-  std::set<std::string> keys;
-  for (const auto& [key, value] : trace.front().items())
-    if (value.is_number()) keys.insert(key);
-  for (const Json& cycle : trace)
-    std::erase_if(keys, [&](const std::string& key) { return !cycle.contains(key) || !cycle[key].is_number(); });
-  return keys;
+// Where a parse is in the document's top-level "trace" array: its elements, the cycle records,
+// are the values at depth 2 while it is open (nlohmann's callback depths: the document 0, its
+// keys and values 1).
+class TraceTracker {
+ public:
+  // Follows `event`; true when it starts or is one of the trace's records (at depth 2).
+  bool in_record(int depth, Json::parse_event_t event, const Json& parsed) {
+    using E = Json::parse_event_t;
+    if (depth == 1 && event == E::key) key_ = parsed.get<std::string>();
+    if (depth == 1 && (event == E::array_start || event == E::object_start)) {
+      open_ = event == E::array_start && key_ == "trace";
+      if (open_) records_ = 0;  // a repeated key: its last value is the one kept
+    }
+    if (depth == 1 && event == E::array_end) open_ = false;
+    return open_ && depth == 2;
+  }
+  bool open() const { return open_; }
+  std::size_t records() const { return records_; }
+  std::size_t next() { return records_++; }  // the record that a value at depth 2 completes
+
+ private:
+  std::string key_;
+  bool open_ = false;
+  std::size_t records_ = 0;
+};
+
+// An episode file's document without its trace's records (the trace an empty array), and how
+// many records the trace has: read without holding them.
+Json episode_head(const std::string& content, const std::string& file, std::size_t& records) {
+  TraceTracker trace;
+  Json head = parse_json_text(content, file, [&trace](int depth, Json::parse_event_t event, Json& parsed) {
+    if (!trace.in_record(depth, event, parsed)) return true;
+    using E = Json::parse_event_t;
+    if (event == E::object_start || event == E::array_start || event == E::value) {
+      trace.next();
+      return false;  // not built
+    }
+    return true;
+  });
+  records = trace.records();
+  return head;
 }
 
-// The trace as the page reads it: per frame, every body's position (flat x y z ...), the hand and
-// the COM, and the readings as one series per key. Every length is checked against the skeleton
-// and the joints.
-Json read_frames(const Json& trace, const std::string& where, std::size_t body_count, std::size_t joint_count, Json& series) {
-  if (trace.empty()) throw InputError(where + ": no cycle");
-  Json bodies = Json::array(), hands = Json::array(), coms = Json::array();
-  for (std::size_t k = 0; k < trace.size(); ++k) {
+// The cycles the page keeps of a trace of `records`: all of them up to kMaxPageFrames, else
+// kMaxPageFrames evenly spaced from the first to the last (frame k is record
+// floor(k (records - 1) / (kMaxPageFrames - 1))).
+class FrameSample {
+ public:
+  explicit FrameSample(std::size_t records) : records_(records), frames_(std::min(records, kMaxPageFrames)) {}
+  bool kept(std::size_t record) {
+    if (next_ >= frames_ || record != record_of(next_)) return false;
+    ++next_;
+    return true;
+  }
+
+ private:
+  std::size_t record_of(std::size_t frame) const {
+    return records_ <= kMaxPageFrames ? frame : frame * (records_ - 1) / (kMaxPageFrames - 1);
+  }
+  std::size_t records_, frames_, next_ = 0;
+};
+
+// The trace as the page reads it, read record by record from the file's text, each checked and
+// then let go: per frame (see FrameSample), every body's position (flat x y z ...), the hand, the
+// COM and the record's cycle, and the readings as one series per key, for every key that is a
+// number in every record. Every record's lengths are checked against the skeleton and the joints.
+Json read_frames(const std::string& content, const std::string& where, std::size_t records, std::size_t body_count,
+                 std::size_t joint_count, Json& series) {
+  if (records == 0) throw InputError(where + ": no cycle");
+  FrameSample sample(records);
+  Json bodies = Json::array(), hands = Json::array(), coms = Json::array(), cycles = Json::array();
+  std::optional<std::set<std::string>> keys;  // numbers in every record so far
+  std::map<std::string, std::vector<double>> readings;  // of the kept records, per key
+  const auto read = [&](std::size_t k, const Json& cycle) {
     const std::string at = key_path(where, "[" + std::to_string(k) + "]");
-    const Json& cycle = trace[k];
     if (!cycle.is_object()) throw InputError(at + ": expected a cycle record, got " + shown(cycle));
     require_length(array(required(cycle, "q", at), key_path(at, "q"), "joint angles"), joint_count, key_path(at, "q"), "joints");
     const std::string bodies_at = key_path(at, "bodies");
@@ -107,18 +172,38 @@ Json read_frames(const Json& trace, const std::string& where, std::size_t body_c
     require_length(positions, body_count, bodies_at, "skeleton.bodies");
     Json flat = Json::array();
     for (std::size_t b = 0; b < body_count; ++b) append_point(flat, vec3(positions[b], key_path(bodies_at, "[" + std::to_string(b) + "]")));
-    bodies.push_back(std::move(flat));
-    hands.push_back(rounded_point(vec3(required(cycle, "hand", at), key_path(at, "hand"))));
-    coms.push_back(rounded_point(vec3(required(cycle, "com", at), key_path(at, "com"))));
+    Json hand = rounded_point(vec3(required(cycle, "hand", at), key_path(at, "hand")));
+    Json com = rounded_point(vec3(required(cycle, "com", at), key_path(at, "com")));
     for (const char* key : {"gamma", "target_distance"}) finite_number(required(cycle, key, at), key_path(at, key));
-  }
-  for (const std::string& key : reading_keys(trace)) {
-    Json values = Json::array();
-    for (std::size_t k = 0; k < trace.size(); ++k)
-      values.push_back(rounded(finite_number(trace[k][key], key_path(where, "[" + std::to_string(k) + "]." + key)), kReadingsPerUnit));
-    series[key] = std::move(values);
-  }
-  return {{"bodies", std::move(bodies)}, {"hand", std::move(hands)}, {"com", std::move(coms)}};
+    if (!keys) {
+      keys.emplace();
+      for (const auto& [key, value] : cycle.items())
+        if (value.is_number()) keys->insert(key);
+    }
+    std::erase_if(*keys, [&](const std::string& key) { return !cycle.contains(key) || !cycle[key].is_number(); });
+    if (!sample.kept(k)) return;
+    bodies.push_back(std::move(flat));
+    hands.push_back(std::move(hand));
+    coms.push_back(std::move(com));
+    cycles.push_back(k);
+    for (const std::string& key : *keys)
+      readings[key].push_back(rounded(finite_number(cycle[key], key_path(at, key)), kReadingsPerUnit));
+  };
+  TraceTracker trace;
+  parse_json_text(content, where, [&](int depth, Json::parse_event_t event, Json& parsed) {
+    using E = Json::parse_event_t;
+    if (trace.in_record(depth, event, parsed)) {
+      if (event == E::object_start || event == E::array_start) return true;  // built, then read at its end
+      read(trace.next(), parsed);
+      return false;  // let go
+    }
+    // Nothing else of the document is built: episode_head() has it.
+    if (depth == 1 && !trace.open() && event != E::key && event != E::array_end) return false;
+    return true;
+  });
+  // A key dropped after a record was kept has fewer readings; the ones left are in every record.
+  for (const std::string& key : *keys) series[key] = std::move(readings[key]);
+  return {{"bodies", std::move(bodies)}, {"hand", std::move(hands)}, {"com", std::move(coms)}, {"cycle", std::move(cycles)}};
 }
 
 Json floor_point(const Json& v, const std::string& where) {
@@ -135,12 +220,15 @@ Json floor_polygon(const Json& points, const std::string& where) {
 }
 
 // The episode as the page reads it (viewer.js): source, robot, outcome, cycles, period, target,
-// support_polygon and support_centre (when known), the skeleton's bodies and parents, frames
-// {bodies: per cycle x y z of every body in one list, hand, com} and series {key: one number
-// per cycle}, for every key that is a number in every cycle (gamma, target_distance, and
-// whatever the trace has besides, such as hand_speed or active_waypoint); waypoints when the
-// episode has a task. Keys the page does not draw are left out.
-Json view_data(const Json& episode, const std::string& file) {
+// support_polygon and support_centre (when known), the skeleton's bodies and parents, records
+// (the trace's length), frames {bodies: per frame x y z of every body in one list, hand, com,
+// cycle: the record each frame is} and series {key: one number per frame}, for every key that is
+// a number in every record (gamma, target_distance, and whatever the trace has besides, such as
+// hand_speed or active_waypoint); waypoints when the episode has a task. Frames are every record,
+// or kMaxPageFrames of them (FrameSample). Keys the page does not draw are left out.
+Json view_data(const std::string& content, const std::string& file) {
+  std::size_t records = 0;
+  const Json episode = episode_head(content, file, records);
   require_episode(episode, file);
   const Skeleton skeleton = read_skeleton(episode["skeleton"], key_path(file, "skeleton"));
   const std::size_t joint_count = array(episode["joints"], key_path(file, "joints"), "joint names").size();
@@ -157,8 +245,9 @@ Json view_data(const Json& episode, const std::string& file) {
   if (episode.contains("support_centre"))
     view["support_centre"] = floor_point(episode["support_centre"], key_path(file, "support_centre"));
   const std::string trace_at = key_path(file, "trace");
-  view["frames"] = read_frames(array(episode["trace"], trace_at, "cycle records"), trace_at, skeleton.bodies.size(),
-                               joint_count, view["series"]);
+  array(episode["trace"], trace_at, "cycle records");
+  view["records"] = records;
+  view["frames"] = read_frames(content, trace_at, records, skeleton.bodies.size(), joint_count, view["series"]);
   if (const auto task = episode.find("task"); task != episode.end() && task->is_object() && task->contains("waypoints")) {
     const std::string at = key_path(key_path(file, "task"), "waypoints");
     Json waypoints = Json::array();
@@ -263,7 +352,7 @@ void run(const ViewCommand& c) {
   check_writable_file(out_file);
   Json episodes = Json::array();
   for (const std::string& episode_file : c.episode_files)
-    episodes.push_back(view_data(parse_json_text(read_input_file(episode_file, kMaxEpisodeBytes), episode_file), episode_file));
+    episodes.push_back(view_data(read_input_file(episode_file, kMaxEpisodeBytes), episode_file));
   const ThreeModules three = read_three();
   write_file_atomically(out_file, fill(viewer_page_template(), {{"IMPORT_MAP", import_map(three)},
                                                                 {"EPISODES", script_json({{"episodes", episodes}}, out_file)},

@@ -6,7 +6,11 @@ import * as THREE from 'three';
 import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
 
 const { episodes } = JSON.parse(document.getElementById('episodes').textContent);
-const frameCount = Math.max(...episodes.map((e) => e.frames.hand.length));
+// Frame k of an episode is its recorded cycle frames.cycle[k]: every cycle, or for a long episode
+// an even sample of them. The time line is in cycles; each is shown by an episode's last frame at
+// or before it.
+const lastCycle = (episode) => episode.frames.cycle[episode.frames.cycle.length - 1];
+const frameCount = Math.max(...episodes.map((e) => lastCycle(e) + 1));
 const colours = {
   joint: 0x15294a, hand: 0xffc400, target: 0xd7261e, path: 0xe65100, com: 0x8e24aa,
   support: 0x43a047, waypoint: 0x00897b, floor: 0xb0b4ba, background: 0xf4f5f7,
@@ -30,8 +34,19 @@ const bodyAt = (episode, frame, b) => {
   const flat = episode.frames.bodies[frame];
   return new THREE.Vector3(flat[3 * b], flat[3 * b + 1], flat[3 * b + 2]);
 };
-// An episode shorter than the time line holds its last frame.
-const frameOf = (episode, frame) => Math.min(frame, episode.frames.hand.length - 1);
+// The frame an episode shows at cycle `cycle` of the time line: the last at or before it (an
+// episode shorter than the time line holds its last frame).
+const frameOf = (episode, cycle) => {
+  const cycles = episode.frames.cycle;
+  let low = 0, high = cycles.length - 1;
+  while (low < high) {
+    const middle = Math.ceil((low + high) / 2);
+    if (cycles[middle] <= cycle) low = middle;
+    else high = middle - 1;
+  }
+  return low;
+};
+const sampled = (episode) => episode.frames.cycle.length < episode.records;
 const hasSupport = (episode) => episode.support_polygon.length >= 3;
 const distinct = (items, key) => [...new Map(items.map((item) => [JSON.stringify(key(item)), item])).values()];
 
@@ -219,6 +234,10 @@ if (episodes.length > 1) row('episode').forEach((cell, k) => {
   cell.style.color = `#${tint(k).toString(16).padStart(6, '0')}`;
 });
 row('outcome').forEach((cell, k) => { cell.textContent = `${episodes[k].outcome} after ${episodes[k].cycles} cycles`; });
+if (episodes.some(sampled)) row('frames').forEach((cell, k) => {
+  const e = episodes[k];
+  cell.textContent = sampled(e) ? `${e.frames.cycle.length} of ${e.records} cycles, evenly spaced` : 'every cycle';
+});
 const cycleCells = row('cycle'), timeCells = row('time');
 // Without a support polygon (a fixed-base arm) there is no balance to show.
 for (const e of episodes) if (!hasSupport(e)) for (const key of ['support_margin', 'com_distance']) delete e.series[key];
@@ -238,9 +257,9 @@ document.getElementById('legend').innerHTML = [
 
 function showReadings(frame) {
   episodes.forEach((e, n) => {
-    const k = frameOf(e, frame);
-    cycleCells[n].textContent = `${k} / ${e.frames.hand.length - 1}`;
-    timeCells[n].textContent = (k * e.period).toFixed(3) + ' s';
+    const k = frameOf(e, frame), cycle = e.frames.cycle[k];
+    cycleCells[n].textContent = `${cycle} / ${lastCycle(e)}`;
+    timeCells[n].textContent = (cycle * e.period).toFixed(3) + ' s';
     for (const { key, cells, format } of seriesCells) cells[n].textContent = key in e.series ? format(e.series[key][k]) : '';
   });
 }
@@ -309,7 +328,7 @@ setFrame(0);
 requestAnimationFrame(tick);
 
 // For tests and the console: the camera, a world point's position on the page (CSS pixels), and
-// the current frame.
+// the current frame: the cycle of the time line shown (frameCount cycles in all).
 window.jointlyViewer = {
   camera, renderer, scene, episodes, frameCount, setFrame, setPlaying,
   get frame() { return frame; },

@@ -7,7 +7,9 @@
 //   - clicking the middle of the time slider shows the middle cycle, the hand at that cycle's
 //     recorded position (read back from the page, and seen in the screenshot);
 //   - play advances the frames;
-//   - a page of two episodes (the second with failed agents) loads and shows the first robot.
+//   - a page of two episodes (the second with failed agents) loads and shows the first robot;
+//   - the page of a long episode holds an even sample of its cycles, says so, and shows each
+//     cycle of its time line by the sampled cycle at or before it.
 // Chromium is driven through its DevTools protocol over a pipe (--remote-debugging-pipe): no
 // WebSocket, no driver package whose pinned browser revision could drift from Debian's chromium.
 //
@@ -65,6 +67,13 @@ for (const args of [['reach', '--target', '0.25', '-0.15', '0.05', '--fail', 'RA
   if (r.status !== 0) throw new Error(`jointly ${args[0]} failed: ${r.err}`);
 }
 const failedCycles = JSON.parse(fs.readFileSync(failedFile, 'utf8')).trace.length;
+// A long episode, the reach's records over and over (12,001 of them): its page holds 5,000
+// (view_command.cpp, kMaxPageFrames), evenly spaced, the first and the last among them.
+const longFile = path.join(dir, 'long.json'), longPage = path.join(dir, 'long.html');
+const longRecords = 12001, keptFrames = 5000;
+fs.writeFileSync(longFile, JSON.stringify({ ...episode, trace: Array.from({ length: longRecords }, (_, k) => episode.trace[k % episode.trace.length]) }));
+const longView = jointlyRun(['view', longFile, '--out', longPage]);
+if (longView.status !== 0) throw new Error(`jointly view failed: ${longView.err}`);
 
 // --- DevTools protocol over the pipe: fd 3 to the browser, fd 4 from it, NUL-separated JSON.
 const browser = spawn(chromium, [
@@ -216,6 +225,21 @@ async function main() {
   check(frames === Math.max(failedCycles, episode.trace.length), `its time line is the longer episode's (${frames} frames)`);
   const both = pixels(await showFrame(last), isRobot).length;
   check(both > 2000, `its first robot is drawn (${both} robot-coloured pixels)`);
+
+  check(await open(longPage) !== null, 'the page of a long episode reports ready');
+  const longCycles = await evaluate('jointlyViewer.frameCount');
+  check(longCycles === longRecords, `its time line is every cycle (${longCycles} of ${longRecords})`);
+  const longPanel = await evaluate('document.getElementById("readout").textContent');
+  check(longPanel.includes(`${keptFrames} of ${longRecords} cycles`), `its panel says ${keptFrames} of ${longRecords} cycles are shown`);
+  for (const cycle of [longRecords - 1, 6000]) {
+    // Frame k is record floor(k (records - 1) / (frames - 1)): the last at or before the cycle.
+    let shownCycle = 0;
+    for (let k = 0; k < keptFrames; ++k) if (Math.floor((k * (longRecords - 1)) / (keptFrames - 1)) <= cycle) shownCycle = Math.floor((k * (longRecords - 1)) / (keptFrames - 1));
+    await evaluate(`jointlyViewer.setFrame(${cycle})`);
+    const at = distance(await evaluate('jointlyViewer.handPosition()'), episode.trace[shownCycle % episode.trace.length].hand);
+    const said = (await evaluate('document.getElementById("readout").textContent')).includes(`${shownCycle} / ${longRecords - 1}`);
+    check(at < 2e-5 && said, `at cycle ${cycle} it shows recorded cycle ${shownCycle} (hand ${(1e6 * at).toFixed(1)} µm off, panel ${said ? 'says so' : 'does not say so'})`);
+  }
 
   check(consoleErrors.length === 0, `no console error${consoleErrors.length ? ': ' + consoleErrors.join(' | ') : ''}`);
   check(foreignRequests.length === 0, `no request leaves the page${foreignRequests.length ? ': ' + foreignRequests.join(' ') : ''}`);

@@ -36,6 +36,10 @@ std::string read_input_file(const std::string& path, std::size_t max_bytes);
 Json read_json_file(const std::string& path);
 // Parses JSON text within the limits above; `where` names it in messages.
 Json parse_json_text(std::string_view text, const std::string& where);
+// The same with `filter`, a parser callback (nlohmann's: it sees each event with its depth, and
+// returning false discards the value), called after the depth limit's own check. An exception
+// it throws is passed on.
+Json parse_json_text(std::string_view text, const std::string& where, const Json::parser_callback_t& filter);
 // A path that one file names, as seen from the working directory: an absolute one as it is, a
 // relative one from `dir`, the folder of the file that names it.
 std::string relative_to(const std::string& dir, const std::string& path);

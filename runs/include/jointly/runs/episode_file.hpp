@@ -18,7 +18,8 @@ namespace jointly {
 // The largest episode file: view reads up to it, and reach refuses up front a --max-cycles whose
 // file could be larger, so whatever reach writes, view reads. 256 MiB holds more than 60,000 cycles
 // of HRP-2 under distributed speed control written at their widest (5 minutes at 5 ms a cycle;
-// HRP-2's default 4,000 cycles take some 18 MiB at most).
+// HRP-2's default 4,000 cycles take some 18 MiB at most). view holds the file's text and reads
+// its records one at a time, so its memory at the limit stays about the file's size.
 inline constexpr std::size_t kMaxEpisodeBytes = std::size_t{256} << 20;
 
 // The widest number in a trace record: the shortest text that reads back as the same double
