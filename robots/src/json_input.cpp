@@ -63,10 +63,16 @@ std::string read_input_file(const std::string& path, std::size_t max_bytes) {
   if (std::filesystem::is_directory(status)) throw InputError(path + ": is a directory, not a file");
   // Opening a FIFO blocks until a writer comes, and a device can be endless: only regular files.
   if (!std::filesystem::is_regular_file(status)) throw InputError(path + ": is not a regular file (" + kind_of(status) + ")");
+  // The file's size is known: one too large is refused unread, and the content takes its size once
+  // instead of growing to it (twice the size, for a moment, at the last doubling).
+  std::string content;
+  if (const auto size = std::filesystem::file_size(path, ec); !ec) {
+    if (size > max_bytes) throw InputError(path + ": larger than the limit of " + mebibytes(max_bytes));
+    content.reserve(static_cast<std::size_t>(size));
+  }
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path + ": cannot open the file (" + std::strerror(errno) + ")");
   // Read in blocks up to the limit, so that a file that grows while it is read stops there.
-  std::string content;
   char block[1 << 16];
   while (in.read(block, sizeof block) || in.gcount() > 0) {
     content.append(block, static_cast<std::size_t>(in.gcount()));
@@ -76,9 +82,12 @@ std::string read_input_file(const std::string& path, std::size_t max_bytes) {
   return content;
 }
 
-Json parse_json_text(std::string_view text, const std::string& where) {
+Json parse_json_text(std::string_view text, const std::string& where) { return parse_json_text(text, where, nullptr); }
+
+Json parse_json_text(std::string_view text, const std::string& where, const Json::parser_callback_t& filter) {
   // Every array and object being read, innermost last: where it sits, and the keys met so far
-  // (an object) or the elements read so far (an array).
+  // (an object) or the elements begun so far (an array). The stack follows the parser's depth,
+  // which every event gives: a container the filter discards sends no end event.
   struct Open {
     bool is_array = false;
     std::string path;
@@ -87,37 +96,42 @@ Json parse_json_text(std::string_view text, const std::string& where) {
   };
   std::vector<Open> open;
   std::string last_key;
-  const auto child_path = [&] {
+  // The path of the next element of open.back(), counted as begun.
+  const auto next_path = [&] {
     if (open.empty()) return std::string();
-    const Open& parent = open.back();
-    if (parent.is_array) return parent.path + "[" + std::to_string(parent.elements) + "]";
+    Open& parent = open.back();
+    if (parent.is_array) return parent.path + "[" + std::to_string(parent.elements++) + "]";
     return parent.path.empty() ? last_key : parent.path + "." + last_key;
   };
   const Json::parser_callback_t check = [&](int depth, Json::parse_event_t event, Json& parsed) {
     using Event = Json::parse_event_t;
+    const auto level = static_cast<std::size_t>(depth);
     switch (event) {
       case Event::object_start:
-      case Event::array_start:
+      case Event::array_start: {
         if (depth >= kMaxJsonDepth) throw TooDeep{};
-        open.push_back({event == Event::array_start, child_path(), {}, 0});
+        if (open.size() > level) open.resize(level);
+        std::string path = next_path();
+        open.push_back({event == Event::array_start, std::move(path), {}, 0});
         break;
-      case Event::object_end:
-      case Event::array_end:
-        open.pop_back();
-        if (!open.empty() && open.back().is_array) ++open.back().elements;
-        break;
+      }
       case Event::key: {
+        if (open.size() > level) open.resize(level);
         last_key = parsed.get<std::string>();
         std::vector<std::string>& keys = open.back().keys;
-        if (std::find(keys.begin(), keys.end(), last_key) != keys.end()) throw RepeatedKey{child_path()};
+        if (std::find(keys.begin(), keys.end(), last_key) != keys.end()) throw RepeatedKey{next_path()};
         keys.push_back(last_key);
         break;
       }
       case Event::value:
+        if (open.size() > level) open.resize(level);
         if (!open.empty() && open.back().is_array) ++open.back().elements;
         break;
+      case Event::object_end:
+      case Event::array_end:
+        break;
     }
-    return true;
+    return !filter || filter(depth, event, parsed);
   };
   try {
     return Json::parse(text.begin(), text.end(), check);

@@ -102,6 +102,32 @@ void write_files_atomically(const std::vector<OutputFile>& files) {
   }
 }
 
+void stream_file_atomically(const std::string& path, const std::function<void(std::ostream&)>& write) {
+  remove_left_over_temporaries(path);
+  const fs::path temporary = temporary_for(path);
+  std::error_code ec;
+  if (fs::is_directory(path, ec)) throw InputError(path + ": cannot write the file");
+  bool written = false;
+  try {
+    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
+    if (out) write(out);
+    out.flush();
+    written = static_cast<bool>(out);
+  } catch (...) {
+    remove_all({temporary});
+    throw;
+  }
+  if (!written) {
+    remove_all({temporary});
+    throw InputError(path + ": cannot write the file");
+  }
+  fs::rename(temporary, path, ec);
+  if (ec) {
+    remove_all({temporary});
+    throw InputError(path + ": cannot write the file (" + ec.message() + ")");
+  }
+}
+
 void write_file_atomically(const std::string& path, const std::string& content) { write_files_atomically({{path, content}}); }
 
 std::string json_output_text(const nlohmann::json& json, const std::string& where, int indent) {
@@ -137,34 +163,6 @@ std::string existing_folder(const std::string& path) {
 }
 
 }  // namespace
-
-StreamedFile::StreamedFile(std::string path) : path_(std::move(path)) {
-  remove_left_over_temporaries(path_);
-  temporary_ = temporary_for(path_).string();
-  out_.open(temporary_, std::ios::binary | std::ios::trunc);
-  if (!out_) throw InputError(path_ + ": cannot write the file");
-}
-
-StreamedFile::~StreamedFile() {
-  if (committed_) return;
-  out_.close();
-  std::error_code ignored;
-  fs::remove(temporary_, ignored);
-}
-
-void StreamedFile::append(std::string_view text) {
-  out_.write(text.data(), static_cast<std::streamsize>(text.size()));
-  if (!out_) throw InputError(path_ + ": cannot write the file");
-}
-
-void StreamedFile::commit() {
-  out_.close();
-  if (!out_) throw InputError(path_ + ": cannot write the file");
-  std::error_code ec;
-  fs::rename(temporary_, path_, ec);
-  if (ec) throw InputError(path_ + ": cannot write the file (" + ec.message() + ")");
-  committed_ = true;
-}
 
 bool same_file(const std::string& a, const std::string& b) {
   struct stat sa {}, sb {};

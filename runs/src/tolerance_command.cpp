@@ -38,7 +38,7 @@
 #include <iostream>
 #include <limits>
 #include <memory>
-#include <optional>
+#include <ostream>
 #include <mutex>
 #include <random>
 #include <sstream>
@@ -322,25 +322,27 @@ void run(const ToleranceCommand& c) {
             << (c.out.empty() ? "" : "; trials.csv is written as they finish") << "\n";
   std::mt19937_64 rng(c.seed);
   const std::vector<Vec3> bank = certified_targets(s, c.targets, c.threads, rng);
-  std::optional<StreamedFile> trials_file;
-  if (!c.out.empty()) {
-    trials_file.emplace((dir / "trials.csv").string());
-    trials_file->append(kTrialsHeader);
-  }
   std::vector<CurvePoint> curve;
   for (int k : s.ks) curve.push_back({.k = k});
   // A block of trials at a time: the memory is one block's, whatever --trials asks.
-  constexpr std::size_t kTrialsPerBlock = 4096;
-  TrialPlan plan(s, c.trials, bank);
-  Progress progress(total, "trials");
-  for (std::vector<Trial> block = plan.next(kTrialsPerBlock, rng); !block.empty(); block = plan.next(kTrialsPerBlock, rng)) {
-    run_parallel(block.size(), c.threads, progress, [&](std::size_t i) { run_trial(s, block[i]); });
-    if (trials_file) trials_file->append(trial_rows(s.robot.model, block));
-    add_to_curve(curve, block);
-  }
-  progress.bar.finish();
-  if (trials_file) {
-    trials_file->commit();
+  const auto run_trials = [&](std::ostream* rows) {
+    constexpr std::size_t kTrialsPerBlock = 4096;
+    TrialPlan plan(s, c.trials, bank);
+    Progress progress(total, "trials");
+    for (std::vector<Trial> block = plan.next(kTrialsPerBlock, rng); !block.empty(); block = plan.next(kTrialsPerBlock, rng)) {
+      run_parallel(block.size(), c.threads, progress, [&](std::size_t i) { run_trial(s, block[i]); });
+      if (rows) *rows << trial_rows(s.robot.model, block);
+      add_to_curve(curve, block);
+    }
+    progress.bar.finish();
+  };
+  if (c.out.empty()) {
+    run_trials(nullptr);
+  } else {
+    stream_file_atomically((dir / "trials.csv").string(), [&](std::ostream& rows) {
+      rows << kTrialsHeader;
+      run_trials(&rows);
+    });
     write_file_atomically((dir / "curve.csv").string(), curve_csv(curve));
   }
   print_curve(curve);

@@ -1,6 +1,6 @@
 # libFuzzer targets, one per input parser (scripts/fuzz builds and runs them). The libraries are
 # instrumented by the top level (-fsanitize=fuzzer-no-link); only these link libFuzzer's main.
-set(jointly_fuzz_targets robot profile gains scenario run_config checkpoint task study_config)
+set(jointly_fuzz_targets robot profile gains scenario run_config checkpoint task study_config episode)
 add_library(jointly_fuzz_support STATIC fuzz_support.cpp)
 target_link_libraries(jointly_fuzz_support PUBLIC jointly_robots)
 add_custom_target(fuzz_targets)

@@ -2,8 +2,9 @@
 // number that is not finite (JSON would say null).
 #pragma once
 
+#include <functional>
 #include <nlohmann/json.hpp>
-#include <fstream>
+#include <ostream>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -23,25 +24,10 @@ struct OutputFile {
 void write_files_atomically(const std::vector<OutputFile>& files);
 void write_file_atomically(const std::string& path, const std::string& content);
 void write_json_atomically(const std::string& path, const nlohmann::json& json);
-
-// A file too large to hold in memory, written as it is made: the parts go to a temporary beside
-// it, and commit() renames that over the file, so that a reader sees the old file or the whole
-// new one. Destroyed before commit(), it removes its temporary. Failure is an InputError naming
-// the path.
-class StreamedFile {
- public:
-  explicit StreamedFile(std::string path);
-  ~StreamedFile();
-  StreamedFile(const StreamedFile&) = delete;
-  StreamedFile& operator=(const StreamedFile&) = delete;
-  void append(std::string_view text);
-  void commit();
-
- private:
-  std::string path_, temporary_;
-  std::ofstream out_;
-  bool committed_ = false;
-};
+// The same for a file too large to hold as a string: `write` streams its content. If `write`
+// throws (the exception is passed on) or the stream fails, the temporary is removed and the
+// target is not touched.
+void stream_file_atomically(const std::string& path, const std::function<void(std::ostream&)>& write);
 
 // The text of JSON output; a number that is not finite is an InputError naming `where` and the key.
 std::string json_output_text(const nlohmann::json& json, const std::string& where, int indent = 2);
