@@ -1,6 +1,6 @@
 // `jointly compare`: several gain sets under every metric on one scenario (by default the
 // held-out one that no preset trains on), as a table, JSON and CSV, with how many episodes each
-// reached within given chatter bounds (by default the presets': issue 6's goal is every one). The
+// reached within given chatter bounds (by default the presets': the smoothness goal is every one). The
 // JSON also lists every episode of every gain set, so that a miss can be found and run again.
 #include "cli_common.hpp"
 

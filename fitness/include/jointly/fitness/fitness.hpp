@@ -46,9 +46,9 @@ struct EpisodeResult {
   WorstReversingJoint worst_joint{};  // an initialiser, so that brace-initialised results may leave it out
 };
 
-// Issue 6's bounds on joint chatter, in reversals per joint per second: the mean over the joints
-// (MotionMetrics::chatter) and the worst joint (chatter_worst_joint). A run may hold its reached
-// episodes to them (the run config's "chatter_bounds"). Nothing in time, distance or energy
+// The smoothness goal's bounds on joint chatter, in reversals per joint per second: the mean over
+// the joints (MotionMetrics::chatter) and the worst joint (chatter_worst_joint). A run may hold its
+// reached episodes to them (the run config's "chatter_bounds"). Nothing in time, distance or energy
 // counts a reversal, so without them the champions of the time and obstacle presets turned their
 // joints 1-2 times a second on average and up to 18 times on one joint.
 struct ChatterBounds {
