@@ -143,7 +143,7 @@ void step_interval(const JointModel& joint, double reach, double period, bool pa
 // moved along dP/dq_i alone, comes nearest the target, |g_i| eps / |dP/dq_i|^2 rad away (g_i the
 // target gradient of eq. 2, eps the shared target distance). Without it a fast agent sped up at
 // its acceleration limit, asking ever more, until its gradient turned; it stopped at once, and
-// turned back for what it had overshot (README, "Smooth motion"). Only on the way to where the
+// turned back for what it had overshot (docs/controller.md, "Smooth motion"). Only on the way to where the
 // hand stops (SharedState::stops_at_target), and `skip` where braking is off or a speed law or the
 // clearance objective paces the hand; a joint without an acceleration limit can stop at once.
 // Slowing down stays free, so the cap holds at once.

@@ -120,7 +120,7 @@ const Vec3 kHrp2Target(0.25, -0.15, 0.05);
 
 // The HRP-2 controller of the benchmarks: without self-collision (the library's default) unless
 // asked, and with the paper's support leg, which pulls from the start: the reach every figure in
-// the README's performance section was measured on (the leg's veto in most of its cycles).
+// docs/performance.md was measured on (the leg's veto in most of its cycles).
 Controller hrp2_controller(bool self_collision = false) {
   const Robot& robot = hrp2();
   Controller c = stance_controller(robot, posture(robot, robot.start_posture), robot.default_gains);

@@ -158,7 +158,7 @@ double best_of_islands(int every, int seed) {
 // On one seed a migrant may as well pull an island out of a better basin, so the claim is over
 // seeds 1 to 10: migration wins on more seeds than it loses, and its best summed over them is
 // lower. Measured on this build: better on 4 seeds (by 0.7-7 %), the same on 5, worse on 1 (by
-// 7 %); 965.0 J summed against 970.2 J (the README's table).
+// 7 %); 965.0 J summed against 970.2 J (the table in docs/evolution.md).
 TEST(Island, MigrationBeatsIsolationOnTheSmokePresetOverSeeds) {
   int wins = 0, losses = 0;
   double with_migration = 0, isolated = 0;

@@ -26,8 +26,8 @@ Gains uniform_gains(const Model& model, double alpha_target, double alpha_com);
 // below). The demand is a few cycles of an arm agent's step under the default gains and hundreds
 // of the tenth-of-a-milliradian steps that flip sign at a joint's turning point or where the
 // objectives balance each other; the longest hold lets a crawling hand's small but steady asks
-// turn a joint too (without it a crawling tolerance trial ran to the cycle limit; README,
-// "Smooth motion").
+// turn a joint too (without it a crawling tolerance trial ran to the cycle limit;
+// docs/controller.md, "Smooth motion").
 inline constexpr double kTurnDemand = 0.05;      // rad
 inline constexpr double kLongestTurnHold = 0.4;  // s
 
@@ -105,7 +105,7 @@ inline constexpr double kNarrowestBalanceZone = 0.1;
 // (SharedState::carriers_reach, set for the rest of the episode) they pull on the target too.
 // Under hand speed control they pull from the start. Leaning the body towards the hand, and back
 // once the COM came nearer the edge than the centre, was most of what the default gains' joints
-// reversed (README, "Smooth motion"); the arm and the chest reach most targets alone, and the
+// reversed (docs/controller.md, "Smooth motion"); the arm and the chest reach most targets alone, and the
 // support leg joins for the ones they cannot. Round obstacles too: on 24 sampled obstacle tasks,
 // 13 are within the chatter bounds with the leg waiting, 5 with it leaning from the start; the
 // one task that then stalls (its target under a table top, the hand comes down on the top) is

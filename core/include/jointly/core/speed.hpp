@@ -32,7 +32,7 @@
 //                balance and clearance parts alike, as central mode scales it. The schedule's own
 //                change V_des / V'_des (a minimum-jerk profile's rise and fall) is no error of the
 //                last step: every agent that moves the hand applies it in full, so the whole motion
-//                follows it at once (18 minimum-jerk episodes, README: mean RMS speed error 58 mm/s
+//                follows it at once (18 minimum-jerk episodes, docs/cli.md: mean RMS speed error 58 mm/s
 //                without it, 17 with it).
 //                Why it converges: to first order one update changes ln |v| by
 //                sum_i w_i d ln K_s,i = ln(V_des / V'_des) + kDistributedRate ln(V'_des / |v|) G,
@@ -50,7 +50,7 @@
 //                N- > 1, as on a floor target where the balance part and the target part nearly
 //                cancel; the agents' coefficients then drifted apart, the hips' to the bound, and
 //                the hand stalled. kFullShare = 0.15 was measured best on 60 low targets at 0.05,
-//                0.1 and 0.2 m/s (README, "Hand speed"): 0.05 responds to every cycle's jitter;
+//                0.1 and 0.2 m/s (docs/cli.md, "Hand speed"): 0.05 responds to every cycle's jitter;
 //                0.2 and more respond too slowly where many agents share the motion (G is
 //                1 / (n kFullShare) when n agents carry equal shares below kFullShare), and a
 //                single-cycle dip then takes longer to make up.

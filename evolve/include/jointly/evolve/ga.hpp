@@ -22,7 +22,7 @@ struct GaSettings {
   int tournament = 3;
   int elites = 2;
   double crossover_rate = 0.9;
-  // Mutation defaults from a sweep on the HRP-2 energy problem (README: Evolving the gains).
+  // Mutation defaults from a sweep on the HRP-2 energy problem (docs/performance.md: the GA next to pagmo2).
   double mutation_rate = 0.3;    // per gene
   double mutation_sigma = 0.07;  // standard deviation, as a fraction of the gene range
   long max_evaluations = 0;      // stop once this many were made; 0: no limit
