@@ -46,6 +46,21 @@ std::string loops_task() {
   return s.str();
 }
 
+// Under AddressSanitizer a process's resident set holds the sanitizer's shadow memory and the
+// quarantine of freed blocks besides the program's own: the peak-memory bounds hold for the
+// program, so they are checked where it runs alone (every other assertion runs in both builds).
+#if defined(__SANITIZE_ADDRESS__)
+constexpr bool kPeakMemoryIsTheProgramsOwn = false;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+constexpr bool kPeakMemoryIsTheProgramsOwn = false;
+#else
+constexpr bool kPeakMemoryIsTheProgramsOwn = true;
+#endif
+#else
+constexpr bool kPeakMemoryIsTheProgramsOwn = true;
+#endif
+
 class EpisodeSizeCli : public testing::CliFixture {
  protected:
   struct Measured {
@@ -128,8 +143,10 @@ TEST_F(EpisodeSizeCli, ReachStreamsItsTraceIntoTheFile) {
   EXPECT_GT(size, std::size_t{30} << 20);
   EXPECT_TRUE(nlohmann::json::accept(slurp(dir / "e.json")));
   // What the episode adds to the run's memory is its records, not their text.
-  EXPECT_LT(slow.peak_kib - one.peak_kib, static_cast<long>(size / 2 / 1024))
-      << slow.peak_kib << " KiB against " << one.peak_kib << " for one cycle, for a file of " << size << " bytes";
+  if (kPeakMemoryIsTheProgramsOwn) {
+    EXPECT_LT(slow.peak_kib - one.peak_kib, static_cast<long>(size / 2 / 1024))
+        << slow.peak_kib << " KiB against " << one.peak_kib << " for one cycle, for a file of " << size << " bytes";
+  }
 }
 
 TEST_F(EpisodeSizeCli, ViewReadsAnEpisodeLargerThanTheGeneralJsonLimitInAboutItsSize) {
@@ -148,8 +165,10 @@ TEST_F(EpisodeSizeCli, ViewReadsAnEpisodeLargerThanTheGeneralJsonLimitInAboutIts
   // The file's text is held and its records are read from it one at a time: what the episode adds
   // to view's memory is about the file's size, where a JSON document of the records took about
   // three times that.
-  EXPECT_LT(v.peak_kib - small.peak_kib, static_cast<long>(3 * size / 2 / 1024))
-      << v.peak_kib << " KiB against " << small.peak_kib << " for a short episode, for a file of " << size << " bytes";
+  if (kPeakMemoryIsTheProgramsOwn) {
+    EXPECT_LT(v.peak_kib - small.peak_kib, static_cast<long>(3 * size / 2 / 1024))
+        << v.peak_kib << " KiB against " << small.peak_kib << " for a short episode, for a file of " << size << " bytes";
+  }
   const std::string text = slurp(page);
   const std::string open = "<script type=\"application/json\" id=\"episodes\">";
   const std::size_t at = text.find(open) + open.size();

@@ -161,7 +161,7 @@ json long_episode(json e) {
   for (int k = 0; k < 6001; ++k) {
     json cycle = short_trace[static_cast<std::size_t>(k) % short_trace.size()];
     cycle["q"] = json::array();
-    cycle["bodies"] = {cycle["hand"]};
+    cycle["bodies"] = json::array({cycle["hand"]});  // a list of one point ({x} alone may copy x)
     cycle["target_distance"] = 0.001 * k;
     e["trace"].push_back(cycle);
   }

@@ -19,7 +19,7 @@ namespace fs = std::filesystem;
 
 const std::string kTemporaryMark = ".tmp";
 constexpr std::size_t kMaxNameBytes = 255;  // NAME_MAX on Linux's file systems
-constexpr std::size_t kMaxSuffixBytes = 24;  // ".tmp", the PID, '-' and the file's index
+constexpr std::size_t kMaxSuffixBytes = 36;  // ".tmp", a PID (up to 10 digits), '-' and the count (up to 20)
 
 // ".NAME.tmp", NAME cut short so that the prefix, a PID and an index fit in one name.
 std::string temporary_prefix(const fs::path& target) {
