@@ -139,6 +139,9 @@ void write_json_atomically(const std::string& path, const nlohmann::json& json) 
   write_file_atomically(path, json_output_text(json, path));
 }
 
+namespace {
+
+// Whether files can be created in `directory`: an InputError otherwise.
 void check_writable_directory(const std::string& directory) {
   const fs::path probe = fs::path(directory) / "jointly-probe";
   remove_left_over_temporaries(probe);
@@ -148,8 +151,6 @@ void check_writable_directory(const std::string& directory) {
   fs::remove(temporary, ignored);
   if (!ok) throw InputError(directory + ": cannot write files in this directory");
 }
-
-namespace {
 
 // The folder a file `path` goes into, or where that does not exist yet, its nearest ancestor that
 // does (where the folders will be made); an InputError where that is not a folder.

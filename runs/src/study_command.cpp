@@ -219,7 +219,8 @@ struct HistoryCount {
   std::string damage;  // empty: the file is whole
 };
 
-std::optional<long> leading_integer(const std::string& field) {
+// A field that is a whole number and nothing else (at most 18 digits: within a long).
+std::optional<long> whole_number(const std::string& field) {
   if (field.empty() || field.size() > 18 || field.find_first_not_of("0123456789") != std::string::npos) return std::nullopt;
   return std::stol(field);
 }
@@ -237,7 +238,7 @@ HistoryCount history_count(const fs::path& file) {
     std::string generation, evaluations;
     std::getline(fields, generation, ',');
     std::getline(fields, evaluations, ',');  // stays empty where the row has one field
-    const std::optional<long> g = leading_integer(generation), e = leading_integer(evaluations);
+    const std::optional<long> g = whole_number(generation), e = whole_number(evaluations);
     const std::string row = "row " + std::to_string(rows + 2);
     if (!g || !e) return {0, row + " is not a history row: '" + line.substr(0, 40) + "'"};
     if (*g != rows) return {0, row + " is generation " + generation + ", expected " + std::to_string(rows)};

@@ -32,9 +32,6 @@ void stream_file_atomically(const std::string& path, const std::function<void(st
 // The text of JSON output; a number that is not finite is an InputError naming `where` and the key.
 std::string json_output_text(const nlohmann::json& json, const std::string& where, int indent = 2);
 
-// Checks, before long work, that files can be created in `directory`: an InputError otherwise.
-void check_writable_directory(const std::string& directory);
-
 // The files a command is about to write, checked before it starts its work, so that nothing is
 // computed for an output found unusable afterwards. Each path must be non-empty, must not name a
 // directory or anything else that is not a regular file, must lie in a directory where files can
